@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.18)
+project(Kestrel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(KESTREL_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+include(GNUInstallDirs)
+# Build tree mirrors the install tree: bin/kestrel, lib/libkestrel.so,
+# lib/kestrel/plugins/*.so. The engine finds its bundled plugins relative to
+# its own executable, so the same rule works in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(KESTREL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)
+set(KESTREL_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/kestrel/plugins)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.71 REQUIRED COMPONENTS filesystem)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(KestrelPlugin)
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+add_subdirectory(examples/figure8)
+
+if(KESTREL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,59 @@
+# The engine library (libkestrel.so): everything that knows no sensor.
+add_library(kestrel SHARED
+  src/core/error.cpp
+  src/core/measurement_types.cpp
+  src/core/nav_state.cpp
+  src/core/params.cpp
+  src/core/so3.cpp
+  src/core/time.cpp
+  src/config/config_node.cpp
+  src/config/validate.cpp
+  src/pipeline/pipeline.cpp
+  src/plugins/plugin_registry.cpp
+  src/graph/graph.cpp
+  src/graph/right_quaternion_manifold.cpp
+  src/graph/state_blocks.cpp
+  src/graph/state_cost.cpp
+  src/estimation/batch_smoother.cpp
+  src/estimation/session.cpp
+  src/estimation/state_prior.cpp
+  src/evaluation/trajectory_metrics.cpp
+  src/evaluation/truth_track.cpp
+  src/io/atomic_file.cpp
+  src/io/run_outputs.cpp
+  src/testing/jacobian_check.cpp
+  src/testing/scenario.cpp
+)
+add_library(kestrel::kestrel ALIAS kestrel)
+target_include_directories(kestrel
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(kestrel
+  PUBLIC Eigen3::Eigen Boost::headers
+  PRIVATE Ceres::ceres yaml-cpp Boost::filesystem nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+set_target_properties(kestrel PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+
+# Internal headers for the command and the tests (not installed).
+add_library(kestrel_internal INTERFACE)
+target_include_directories(kestrel_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(kestrel_internal INTERFACE kestrel Ceres::ceres yaml-cpp)
+
+add_executable(kestrel_cli
+  src/cli/main.cpp
+  src/cli/run_command.cpp
+  src/cli/plugins_command.cpp
+)
+set_target_properties(kestrel_cli PROPERTIES OUTPUT_NAME kestrel INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog)
+
+install(TARGETS kestrel kestrel_cli
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/kestrel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

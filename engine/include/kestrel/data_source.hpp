@@ -1,0 +1,34 @@
+// Role "data source": delivers measurements of all topics in time order.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kestrel/measurement.hpp"
+#include "kestrel/params.hpp"
+
+namespace kestrel {
+
+struct TopicInfo {
+  std::string name;    ///< "/uav/imu"
+  std::string type;    ///< measurement type, e.g. "imu"
+  std::string origin;  ///< where it is read from (a file), for messages
+};
+
+struct SourceSetup {
+  Params params;  ///< validated; path parameters are already absolute
+};
+
+class DataSource {
+ public:
+  virtual ~DataSource() = default;
+  /// Every topic the source provides. Known before the first Next().
+  virtual std::vector<TopicInfo> Topics() const = 0;
+  /// The next measurement of any topic in nondecreasing stamp order, or
+  /// nullopt at the end. Throws DataError naming file and line (or message)
+  /// on bad data.
+  virtual std::optional<Measurement> Next() = 0;
+};
+
+}  // namespace kestrel

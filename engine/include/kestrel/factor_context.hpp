@@ -1,0 +1,65 @@
+// What the engine offers a plugin while it turns measurements into factors.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kestrel/measurement.hpp"
+#include "kestrel/nav_state.hpp"
+#include "kestrel/state_residual.hpp"
+#include "kestrel/time.hpp"
+
+namespace kestrel {
+
+/// A state variable of the graph: the `index`-th state of body `body`.
+struct StateRef {
+  int body = -1;
+  int index = -1;
+  bool operator==(const StateRef& o) const { return body == o.body && index == o.index; }
+};
+
+/// A state variable and its time.
+struct StateInfo {
+  StateRef ref;
+  Time stamp = 0;
+};
+
+/// Passed to plugins by the engine; valid only during the call it is passed to.
+class FactorContext {
+ public:
+  virtual ~FactorContext() = default;
+
+  /// Adds `residual` evaluated on the states of `bodies` (body ids, in the
+  /// residual's state order) at time `stamp`. The engine associates the time
+  /// with the graph's states as the factor instance is configured: exactly
+  /// (the motion model predicts the state at `stamp` from the state before
+  /// it; the default) or at the nearest state. It applies the instance's
+  /// robust loss and chi-square gate and counts the factor in the summary.
+  /// `measurement` is the measurement the factor comes from (for messages
+  /// and counts); it may be nullptr for factors not tied to one.
+  virtual void AddAt(Time stamp, const std::vector<int>& bodies,
+                     std::unique_ptr<StateResidual> residual,
+                     const Measurement* measurement) = 0;
+
+  /// Adds `residual` on explicit graph states (in the residual's state order).
+  virtual void AddOn(const std::vector<StateRef>& states,
+                     std::unique_ptr<StateResidual> residual,
+                     const Measurement* measurement) = 0;
+
+  /// Counts a measurement that produced no factor, with the reason (shown in
+  /// the run summary). Measurements are never dropped silently.
+  virtual void Skip(const Measurement& measurement, const std::string& reason) = 0;
+
+  /// Current estimate of a state (the initial guess before the first solve).
+  virtual NavState Estimate(const StateRef& state) const = 0;
+
+  /// States of a body created so far, in time order.
+  virtual const std::vector<StateInfo>& States(int body) const = 0;
+
+  /// Id of a body by name, or -1.
+  virtual int BodyId(const std::string& name) const = 0;
+};
+
+}  // namespace kestrel

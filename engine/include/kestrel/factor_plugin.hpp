@@ -1,0 +1,39 @@
+// Role "factor": turns the measurements of a topic into factors.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kestrel/factor_context.hpp"
+#include "kestrel/measurement.hpp"
+#include "kestrel/params.hpp"
+
+namespace kestrel {
+
+/// What a factor plugin instance is created with.
+struct FactorSetup {
+  std::string instance;             ///< the instance's name in the pipeline, e.g. "lidar"
+  std::string topic;                ///< the topic it consumes ("" when it has none)
+  std::string topic_type;           ///< the topic's measurement type
+  std::vector<std::string> bodies;  ///< bodies it acts on, as configured (`body` or `between`)
+  std::vector<int> body_ids;        ///< the same, as engine body ids
+  Params params;                    ///< validated against the plugin's schema
+};
+
+class FactorPlugin {
+ public:
+  virtual ~FactorPlugin() = default;
+
+  /// Called for every measurement of the instance's topic, in time order.
+  /// Every state of every body with a stamp <= measurement.stamp exists.
+  virtual void OnMeasurement(const Measurement& measurement, FactorContext& ctx) = 0;
+
+  /// Called after a state of any body is created (optional).
+  virtual void OnNewState(const StateInfo& state, FactorContext& ctx) {}
+
+  /// Called once after the last measurement (optional).
+  virtual void Finish(FactorContext& ctx) {}
+};
+
+}  // namespace kestrel

@@ -1,0 +1,39 @@
+// Numeric-differentiation checks for plugin authors (and every Kestrel plugin).
+//
+//   kestrel::testing::JacobianCheck check = kestrel::testing::CheckJacobians(residual, {x0});
+//   EXPECT_TRUE(check.ok) << check.report;
+//
+// Central differences on NavState's tangent space ([+] as NavState::Plus).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "kestrel/motion_model.hpp"
+#include "kestrel/nav_state.hpp"
+#include "kestrel/state_residual.hpp"
+
+namespace kestrel::testing {
+
+struct JacobianCheck {
+  bool ok = false;
+  /// max over the Jacobian's elements of |analytic - numeric| / max(1, max|numeric|),
+  /// i.e. the error relative to the matrix's scale (whichever state is worst).
+  double max_relative_error = 0.0;
+  std::string report;  ///< which state and element is worst, with both matrices when not ok
+};
+
+/// Checks every Jacobian of `residual` at `states` (one NavState per state of
+/// the residual) against central differences with step `step`.
+JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<NavState>& states,
+                             double tolerance = 1e-6, double step = 1e-6);
+
+/// Checks a predictor's 15 x 15 Jacobian at x_a.
+JacobianCheck CheckPredictorJacobian(const StatePredictor& predictor, const NavState& x_a,
+                                     double tolerance = 1e-6, double step = 1e-6);
+
+/// A random state with attitude, position, velocity and biases of typical
+/// magnitudes (seeded, deterministic).
+NavState RandomState(unsigned seed);
+
+}  // namespace kestrel::testing

@@ -1,0 +1,40 @@
+// Synthetic trajectories with exact truth, for tests of plugins and pipelines.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "kestrel/nav_state.hpp"
+
+namespace kestrel::testing {
+
+/// A smooth 3D trajectory: each position axis and each Euler angle
+/// (roll, pitch, yaw) is offset + sum of two sinusoids of time. Everything
+/// (pose, velocity, acceleration, body rates) is analytic.
+class SmoothScenario {
+ public:
+  struct Axis {
+    double offset = 0, a1 = 0, f1 = 0, ph1 = 0, a2 = 0, f2 = 0, ph2 = 0;  // f in Hz
+    double rate = 0;  ///< linear term per second
+  };
+  /// Position axes x, y, z (m) and angles roll, pitch, yaw (rad).
+  SmoothScenario(Axis x, Axis y, Axis z, Axis roll, Axis pitch, Axis yaw);
+  /// A 3D figure-of-eight with moderate attitude changes, speeds ~1-2 m/s.
+  static SmoothScenario Figure8();
+
+  Eigen::Vector3d Position(double t) const;
+  Eigen::Vector3d Velocity(double t) const;
+  Eigen::Vector3d Acceleration(double t) const;
+  Eigen::Matrix3d Rotation(double t) const;   ///< R_WB
+  Eigen::Vector3d BodyRate(double t) const;   ///< w_B such that dR/dt = R [w_B]x
+  NavState State(double t) const;             ///< zero biases
+
+  /// Noise-free IMU sample (ax ay az wx wy wz): a_m = R^T (a - g), w_m = w_B.
+  Eigen::Matrix<double, 6, 1> Imu(double t, const Eigen::Vector3d& g_W) const;
+
+ private:
+  Eigen::Vector3d Angles(double t, int derivative) const;
+  Axis axes_[6];
+};
+
+}  // namespace kestrel::testing

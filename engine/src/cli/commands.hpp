@@ -1,0 +1,21 @@
+// The `kestrel` command's subcommands. Each returns the process exit code:
+// 0 success, 1 a user error (configuration, data, plugin), 3 a solver failure.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace kestrel::cli {
+
+struct RunOptions {
+  std::string pipeline;
+  std::vector<std::string> overrides;
+  std::string output_dir;  ///< overrides outputs.dir when set
+  bool quiet = false;
+};
+
+int Run(const RunOptions& options);
+int Validate(const RunOptions& options);
+int ListPlugins(const std::string& pipeline, const std::string& describe);
+
+}  // namespace kestrel::cli

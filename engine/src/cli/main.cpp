@@ -1,0 +1,57 @@
+// kestrel: run pipelines, validate them, list plugins.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "kestrel/error.hpp"
+
+#ifndef KESTREL_VERSION
+#define KESTREL_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("kestrel"));
+  spdlog::set_pattern("[%H:%M:%S] %v");
+  CLI::App app{"Kestrel: configuration-driven sensor fusion on factor graphs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", KESTREL_VERSION);
+
+  kestrel::cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a pipeline and write its outputs");
+  run_cmd->add_option("pipeline", run.pipeline, "pipeline YAML file")->required();
+  run_cmd->add_option("--set", run.overrides, "override a value: key.path=value (YAML value)");
+  run_cmd->add_option("-o,--output", run.output_dir, "output folder (instead of outputs.dir)");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "print only where the outputs went");
+
+  kestrel::cli::RunOptions check;
+  auto* val_cmd = app.add_subcommand("validate", "check a pipeline without running it");
+  val_cmd->add_option("pipeline", check.pipeline, "pipeline YAML file")->required();
+  val_cmd->add_option("--set", check.overrides, "override a value: key.path=value");
+
+  std::string plugins_pipeline, describe;
+  auto* plug_cmd = app.add_subcommand("plugins", "list every plugin found, with its parameters");
+  plug_cmd->add_option("--pipeline", plugins_pipeline, "also search this pipeline's plugin_paths");
+  plug_cmd->add_option("--describe", describe, "print one plugin's parameters");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run_cmd) return kestrel::cli::Run(run);
+    if (*val_cmd) return kestrel::cli::Validate(check);
+    if (*plug_cmd) return kestrel::cli::ListPlugins(plugins_pipeline, describe);
+  } catch (const kestrel::ConfigError& e) {
+    std::cerr << e.what() << "\n"
+              << e.diagnostics().size() << " configuration error"
+              << (e.diagnostics().size() == 1 ? "" : "s") << "\n";
+    return 1;
+  } catch (const kestrel::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 4;
+  }
+  return 2;
+}

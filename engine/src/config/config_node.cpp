@@ -1,0 +1,302 @@
+#include "config/config_node.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace kestrel::config {
+namespace fs = std::filesystem;
+
+const Node* Node::Find(const std::string& key) const {
+  for (const auto& e : entries)
+    if (e.key == key) return &e.value;
+  return nullptr;
+}
+Node* Node::Find(const std::string& key) {
+  for (auto& e : entries)
+    if (e.key == key) return &e.value;
+  return nullptr;
+}
+const Node::Entry* Node::FindEntry(const std::string& key) const {
+  for (const auto& e : entries)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+Node& Node::Set(const std::string& key, Node value, SourceLocation key_where) {
+  for (auto& e : entries)
+    if (e.key == key) {
+      e.value = std::move(value);
+      if (key_where.Known()) e.key_where = key_where;
+      return e.value;
+    }
+  entries.push_back({key, key_where.Known() ? key_where : value.where, std::move(value)});
+  return entries.back().value;
+}
+bool Node::Erase(const std::string& key) {
+  for (auto it = entries.begin(); it != entries.end(); ++it)
+    if (it->key == key) {
+      entries.erase(it);
+      return true;
+    }
+  return false;
+}
+Node Node::Scalar(std::string text, SourceLocation where, bool quoted) {
+  Node n;
+  n.kind = Kind::kScalar;
+  n.scalar = std::move(text);
+  n.where = std::move(where);
+  n.quoted = quoted;
+  return n;
+}
+Node Node::Map(SourceLocation where) {
+  Node n;
+  n.kind = Kind::kMap;
+  n.where = std::move(where);
+  return n;
+}
+std::string Node::Describe() const {
+  switch (kind) {
+    case Kind::kNull: return "nothing (null)";
+    case Kind::kScalar: return "'" + scalar + "'";
+    case Kind::kSequence: return "a list of " + std::to_string(items.size());
+    case Kind::kMap: return "a mapping";
+  }
+  return "?";
+}
+
+namespace {
+
+SourceLocation Loc(const std::string& file, const YAML::Mark& m) {
+  return {file, m.line + 1, m.column + 1};
+}
+
+Node Convert(const YAML::Node& y, const std::string& file, DiagnosticSink& sink,
+             const std::string& path) {
+  Node n;
+  n.where = Loc(file, y.Mark());
+  switch (y.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null:
+      n.kind = Node::Kind::kNull;
+      break;
+    case YAML::NodeType::Scalar:
+      n.kind = Node::Kind::kScalar;
+      n.scalar = y.Scalar();
+      n.quoted = y.Tag() == "!";
+      break;
+    case YAML::NodeType::Sequence: {
+      n.kind = Node::Kind::kSequence;
+      int i = 0;
+      for (const auto& item : y)
+        n.items.push_back(Convert(item, file, sink, path + "[" + std::to_string(i++) + "]"));
+      break;
+    }
+    case YAML::NodeType::Map: {
+      n.kind = Node::Kind::kMap;
+      std::set<std::string> seen;
+      for (const auto& kv : y) {
+        SourceLocation kw = Loc(file, kv.first.Mark());
+        if (!kv.first.IsScalar()) {
+          sink.Add(kw, path, "a mapping key must be a plain name");
+          continue;
+        }
+        std::string key = kv.first.Scalar();
+        std::string child = path.empty() ? key : path + "." + key;
+        if (!seen.insert(key).second) {
+          sink.Add(kw, child, "key given twice in the same mapping");
+          continue;
+        }
+        n.entries.push_back({key, kw, Convert(kv.second, file, sink, child)});
+      }
+      break;
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+Node ParseYaml(const std::string& text, const std::string& file) {
+  YAML::Node y;
+  try {
+    y = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(Loc(file, e.mark), "", "invalid YAML: " + e.msg);
+  }
+  DiagnosticSink sink;
+  Node n = Convert(y, file, sink, "");
+  sink.ThrowIfAny();
+  if (n.IsNull()) {
+    n = Node::Map({file, 1, 1});
+  }
+  return n;
+}
+
+Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(SourceLocation{path}, "", "cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseYaml(ss.str(), path);
+}
+
+void DeepMerge(Node& base, const Node& overlay) {
+  if (!base.IsMap() || !overlay.IsMap()) {
+    base = overlay;
+    return;
+  }
+  for (const auto& e : overlay.entries) {
+    if (e.value.IsNull()) {
+      base.Erase(e.key);
+      continue;
+    }
+    Node* existing = base.Find(e.key);
+    if (existing && existing->IsMap() && e.value.IsMap()) {
+      DeepMerge(*existing, e.value);
+    } else {
+      base.Set(e.key, e.value, e.key_where);
+    }
+  }
+}
+
+namespace {
+Node LoadRecursive(const std::string& path, std::vector<std::string>& stack) {
+  std::string canonical = fs::weakly_canonical(fs::absolute(path)).string();
+  for (const auto& s : stack)
+    if (s == canonical) {
+      std::string chain;
+      for (const auto& c : stack) chain += c + " -> ";
+      throw ConfigError(SourceLocation{path}, "extends", "extends forms a cycle: " + chain + canonical);
+    }
+  Node doc = LoadYamlFile(path);
+  if (!doc.IsMap())
+    throw ConfigError(doc.where, "", "a pipeline must be a mapping, found " + doc.Describe());
+  const Node::Entry* ext = doc.FindEntry("extends");
+  if (!ext) return doc;
+  std::vector<const Node*> bases;
+  if (ext->value.IsScalar()) {
+    bases.push_back(&ext->value);
+  } else if (ext->value.IsSequence()) {
+    for (const auto& i : ext->value.items) bases.push_back(&i);
+  }
+  DiagnosticSink sink;
+  for (const Node* b : bases)
+    if (!b->IsScalar()) sink.Add(b->where, "extends", "expected a file path, found " + b->Describe());
+  if (bases.empty()) sink.Add(ext->value.where, "extends", "expected a file path or a list of paths, found " + ext->value.Describe());
+  sink.ThrowIfAny();
+  stack.push_back(canonical);
+  Node merged = Node::Map(doc.where);
+  for (const Node* b : bases) {
+    std::string base_path = ResolvePath(b->scalar, b->where);
+    if (!fs::exists(base_path))
+      throw ConfigError(b->where, "extends", "file not found: " + base_path);
+    Node base = LoadRecursive(base_path, stack);
+    DeepMerge(merged, base);
+  }
+  stack.pop_back();
+  Node self = doc;
+  self.Erase("extends");
+  DeepMerge(merged, self);
+  return merged;
+}
+}  // namespace
+
+Node LoadWithExtends(const std::string& path) {
+  std::vector<std::string> stack;
+  return LoadRecursive(path, stack);
+}
+
+void ApplyOverride(Node& root, const std::string& assignment) {
+  SourceLocation where{"<command line: --set " + assignment + ">"};
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(where, "", "expected key.path=value");
+  std::string key = assignment.substr(0, eq);
+  std::string text = assignment.substr(eq + 1);
+  Node value;
+  try {
+    value = ParseYaml(text.empty() ? "''" : "v: " + text, where.file);
+  } catch (const ConfigError&) {
+    value = Node::Scalar(text, where, true);
+  }
+  if (const Node* v = value.Find("v")) value = *v;
+  // Re-stamp every location of the value with the command line.
+  std::function<void(Node&)> stamp = [&](Node& n) {
+    n.where = where;
+    for (auto& i : n.items) stamp(i);
+    for (auto& e : n.entries) {
+      e.key_where = where;
+      stamp(e.value);
+    }
+  };
+  stamp(value);
+  Node* cur = &root;
+  std::size_t start = 0;
+  while (true) {
+    auto dot = key.find('.', start);
+    std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw ConfigError(where, key, "empty key in the key path");
+    if (!cur->IsMap()) *cur = Node::Map(where);
+    if (dot == std::string::npos) {
+      cur->Set(part, value, where);
+      return;
+    }
+    Node* next = cur->Find(part);
+    if (!next) next = &cur->Set(part, Node::Map(where), where);
+    cur = next;
+    start = dot + 1;
+  }
+}
+
+namespace {
+void Emit(YAML::Emitter& out, const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::kNull: out << YAML::Null; break;
+    case Node::Kind::kScalar:
+      if (n.quoted) out << YAML::DoubleQuoted << n.scalar;
+      else out << n.scalar;
+      break;
+    case Node::Kind::kSequence: {
+      bool flat = true;
+      for (const auto& i : n.items) flat = flat && i.IsScalar();
+      if (flat) out << YAML::Flow;
+      out << YAML::BeginSeq;
+      for (const auto& i : n.items) Emit(out, i);
+      out << YAML::EndSeq;
+      break;
+    }
+    case Node::Kind::kMap:
+      out << YAML::BeginMap;
+      for (const auto& e : n.entries) {
+        out << YAML::Key << e.key << YAML::Value;
+        Emit(out, e.value);
+      }
+      out << YAML::EndMap;
+      break;
+  }
+}
+}  // namespace
+
+std::string ToYaml(const Node& node) {
+  YAML::Emitter out;
+  Emit(out, node);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string BaseDirectory(const SourceLocation& where) {
+  if (where.file.empty() || where.file[0] == '<') return fs::current_path().string();
+  return fs::absolute(where.file).parent_path().string();
+}
+
+std::string ResolvePath(const std::string& path, const SourceLocation& where) {
+  if (path.empty()) return path;
+  fs::path p(path);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  return (fs::path(BaseDirectory(where)) / p).lexically_normal().string();
+}
+
+}  // namespace kestrel::config

@@ -1,0 +1,99 @@
+#include "kestrel/time.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+namespace kestrel {
+
+Time FromSeconds(double seconds) { return static_cast<Time>(std::llround(seconds * 1e9)); }
+
+std::optional<Time> ParseNanoseconds(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  std::size_t i = 0;
+  bool negative = false;
+  if (text[0] == '-' || text[0] == '+') {
+    negative = text[0] == '-';
+    i = 1;
+  }
+  if (i == text.size()) return std::nullopt;
+  Time value = 0;
+  for (; i < text.size(); ++i) {
+    char c = text[i];
+    if (c < '0' || c > '9') return std::nullopt;
+    if (value > (std::numeric_limits<Time>::max() - (c - '0')) / 10) return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  return negative ? -value : value;
+}
+
+std::optional<Time> ParseSeconds(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  // Plain decimal: [sign] digits [. digits] -> exact integer arithmetic.
+  std::size_t i = 0;
+  bool negative = false;
+  if (text[0] == '-' || text[0] == '+') {
+    negative = text[0] == '-';
+    i = 1;
+  }
+  bool plain = i < text.size();
+  bool seen_digit = false, seen_dot = false;
+  for (std::size_t k = i; k < text.size(); ++k) {
+    char c = text[k];
+    if (c >= '0' && c <= '9') {
+      seen_digit = true;
+    } else if (c == '.' && !seen_dot) {
+      seen_dot = true;
+    } else {
+      plain = false;
+      break;
+    }
+  }
+  if (plain && seen_digit) {
+    Time whole = 0, frac = 0;
+    int frac_digits = 0;
+    bool after_dot = false;
+    bool round_up = false;
+    for (std::size_t k = i; k < text.size(); ++k) {
+      char c = text[k];
+      if (c == '.') {
+        after_dot = true;
+        continue;
+      }
+      int d = c - '0';
+      if (!after_dot) {
+        if (whole > (std::numeric_limits<Time>::max() / kNanosPerSecond - d) / 10)
+          return std::nullopt;
+        whole = whole * 10 + d;
+      } else if (frac_digits < 9) {
+        frac = frac * 10 + d;
+        ++frac_digits;
+      } else if (frac_digits == 9) {
+        round_up = d >= 5;
+        ++frac_digits;
+      }
+    }
+    for (int k = std::min(frac_digits, 9); k < 9; ++k) frac *= 10;
+    Time ns = whole * kNanosPerSecond + frac + (round_up ? 1 : 0);
+    return negative ? -ns : ns;
+  }
+  // Scientific notation and the like: through strtod.
+  std::string copy(text);
+  char* end = nullptr;
+  double v = std::strtod(copy.c_str(), &end);
+  if (end != copy.c_str() + copy.size() || !std::isfinite(v)) return std::nullopt;
+  if (std::abs(v) > 9.2e9) return std::nullopt;
+  return FromSeconds(v);
+}
+
+std::string FormatSeconds(Time t) {
+  char buf[48];
+  const char* sign = t < 0 ? "-" : "";
+  unsigned long long a = t < 0 ? static_cast<unsigned long long>(-(t + 1)) + 1
+                               : static_cast<unsigned long long>(t);
+  std::snprintf(buf, sizeof buf, "%s%llu.%09llu", sign, a / 1000000000ULL, a % 1000000000ULL);
+  return buf;
+}
+
+}  // namespace kestrel

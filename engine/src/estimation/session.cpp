@@ -1,0 +1,513 @@
+#include "estimation/session.hpp"
+
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "estimation/state_prior.hpp"
+#include "kestrel/so3.hpp"
+
+namespace kestrel {
+
+namespace {
+
+std::unique_ptr<ceres::LossFunction> MakeLoss(const std::string& loss, double a) {
+  if (loss == "huber") return std::make_unique<ceres::HuberLoss>(a);
+  if (loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(a);
+  if (loss == "tukey") return std::make_unique<ceres::TukeyLoss>(a);
+  if (loss == "soft_l1") return std::make_unique<ceres::SoftLOneLoss>(a);
+  if (loss == "arctan") return std::make_unique<ceres::ArctanLoss>(a);
+  return nullptr;
+}
+
+bool Accepts(const PluginDescriptor& d, const std::string& type) {
+  for (const auto& t : d.accepted_types)
+    if (t == type) return true;
+  return false;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+Session::Session(const Pipeline& pipeline) : pipeline_(pipeline) {}
+
+Session::~Session() {
+  // Plugin-made objects die before anything else (the libraries stay loaded).
+  graph_ = Graph();
+  pending_.clear();
+  for (auto& i : instances_) i.plugin.reset();
+  for (auto& b : bodies_) b.motion.reset();
+  source_.reset();
+}
+
+void Session::Setup() {
+  DiagnosticSink sink;
+  SourceSetup ss{pipeline_.data.params};
+  source_ = pipeline_.data.plugin->d().make_source(ss);
+  std::map<std::string, TopicInfo> topics;
+  for (const auto& t : source_->Topics()) topics[t.name] = t;
+  std::vector<std::string> topic_names;
+  for (const auto& t : topics) topic_names.push_back(t.first);
+  auto find_topic = [&](const std::string& topic, const SourceLocation& where,
+                        const std::string& key) -> const TopicInfo* {
+    auto it = topics.find(topic);
+    if (it == topics.end()) {
+      sink.Add(where, key, "the data source has no topic '" + topic + "'" +
+                               "; its topics: " + (topic_names.empty() ? "none" : Join(topic_names)));
+      return nullptr;
+    }
+    return &it->second;
+  };
+
+  for (const auto& bc : pipeline_.bodies) {
+    BodyRuntime br;
+    br.cfg = &bc;
+    graph_.AddBody(bc.name, bc.position_only);
+    if (bc.rate_hz > 0) br.period = FromSeconds(1.0 / bc.rate_hz);
+    bodies_.push_back(std::move(br));
+  }
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    BodyRuntime& br = bodies_[b];
+    const BodyConfig& bc = *br.cfg;
+    const std::string key = "bodies." + bc.name;
+    if (bc.motion) {
+      const TopicInfo* t = find_topic(bc.motion->topic, bc.motion->topic_where, key + ".motion.topic");
+      if (t && !Accepts(bc.motion->plugin->d(), t->type))
+        sink.Add(bc.motion->topic_where, key + ".motion.topic",
+                 "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" +
+                     bc.motion->plugin->d().name + "' accepts " + Join(bc.motion->plugin->d().accepted_types));
+      if (t) {
+        MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params};
+        br.motion = bc.motion->plugin->d().make_motion(ms);
+        routes_[t->name].push_back({Consumer::kMotion, static_cast<int>(b)});
+      }
+      br.motion_instance = static_cast<int>(stats_.size());
+      stats_.push_back({bc.name + ".motion", bc.motion->plugin->d().name, "motion"});
+      instances_.push_back({});
+    }
+    if (!bc.truth_topic.empty()) {
+      const TopicInfo* t = find_topic(bc.truth_topic, bc.truth_where, key + ".truth");
+      if (t && t->type != "pose")
+        sink.Add(bc.truth_where, key + ".truth", "truth topic '" + t->name + "' must carry pose measurements, found " + t->type);
+      if (t) routes_[t->name].push_back({Consumer::kTruth, static_cast<int>(b)});
+    }
+    if (!bc.follow.empty()) bodies_[pipeline_.BodyIndex(bc.follow)].followers.push_back(static_cast<int>(b));
+  }
+
+  for (const auto& fc : pipeline_.factors) {
+    if (!fc.enabled) continue;
+    const PluginDescriptor& d = fc.plugin->d();
+    const std::string key = "factors." + fc.name;
+    FactorSetup fs;
+    fs.instance = fc.name;
+    fs.bodies = fc.bodies;
+    for (const auto& b : fc.bodies) fs.body_ids.push_back(pipeline_.BodyIndex(b));
+    fs.params = fc.params;
+    if (fc.bodies.empty())
+      sink.Add(fc.where, key, "expected body: <name> or between: [<name>, <name>]");
+    if (!d.accepted_types.empty()) {
+      if (fc.topic.empty()) {
+        sink.Add(fc.where, key + ".topic", "plugin '" + d.name + "' needs a topic of type " + Join(d.accepted_types));
+        continue;
+      }
+      const TopicInfo* t = find_topic(fc.topic, fc.topic_where, key + ".topic");
+      if (!t) continue;
+      if (!Accepts(d, t->type)) {
+        sink.Add(fc.topic_where, key + ".topic",
+                 "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" + d.name +
+                     "' accepts " + Join(d.accepted_types));
+        continue;
+      }
+      fs.topic = t->name;
+      fs.topic_type = t->type;
+    }
+    if (!sink.empty()) continue;
+    Instance inst;
+    inst.cfg = &fc;
+    try {
+      inst.plugin = d.make_factor(fs);
+    } catch (const ConfigError& e) {
+      for (const auto& dg : e.diagnostics()) sink.Add(dg);
+      continue;
+    }
+    inst.loss = MakeLoss(fc.loss, fc.loss_scale);
+    inst.gate = fc.gate_probability;
+    inst.nearest = fc.nearest;
+    int index = static_cast<int>(instances_.size());
+    if (!fs.topic.empty()) routes_[fs.topic].push_back({Consumer::kFactor, index});
+    instances_.push_back(std::move(inst));
+    stats_.push_back({fc.name, d.name, "factor"});
+  }
+  sink.ThrowIfAny();
+  // Motion models first on a shared topic: factors at a stamp may predict from it.
+  for (auto& r : routes_)
+    std::stable_sort(r.second.begin(), r.second.end(),
+                     [](const Consumer& a, const Consumer& b) { return a.kind < b.kind; });
+}
+
+void Session::Run() {
+  auto t0 = std::chrono::steady_clock::now();
+  Setup();
+  Time previous = std::numeric_limits<Time>::min();
+  std::string previous_origin;
+  while (auto m = source_->Next()) {
+    if (m->stamp < previous)
+      throw DataError(m->origin + ": stamp " + FormatSeconds(m->stamp) +
+                      " s is earlier than the previous measurement's (" + previous_origin +
+                      "); the data source must deliver measurements in time order");
+    if (report_.measurements == 0) report_.first_stamp = m->stamp;
+    report_.last_stamp = m->stamp;
+    previous = m->stamp;
+    previous_origin = m->origin;
+    ++report_.measurements;
+    CreateStatesUpTo(m->stamp, false);
+    Deliver(*m);
+  }
+  data_done_ = true;
+  CreateStatesUpTo(std::numeric_limits<Time>::max(), true);
+  for (std::size_t i = 0; i < instances_.size(); ++i) {
+    if (!instances_[i].plugin) continue;
+    current_instance_ = static_cast<int>(i);
+    instances_[i].plugin->Finish(*this);
+  }
+  for (auto& r : pending_) TryResolve(r, true);
+  pending_.clear();
+  report_.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  InitialiseEstimates();
+  AddFirstStatePriors();
+  RefreshPredictors();
+  Solve();
+  CollectStats();
+  if (pipeline_.estimator.Bool("covariance"))
+    report_.sigmas = smoother_->MarginalSigmas(graph_, &report_.covariance_error);
+  report_.instances = stats_;
+  report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void Session::Deliver(const Measurement& m) {
+  auto it = routes_.find(m.topic);
+  if (it == routes_.end()) return;
+  for (const Consumer& c : it->second) {
+    switch (c.kind) {
+      case Consumer::kMotion: {
+        BodyRuntime& br = bodies_[c.index];
+        if (!br.started) {
+          br.started = true;
+          CreateState(c.index, m.stamp);
+          br.next_stamp = m.stamp + br.period;
+        }
+        br.motion->OnMeasurement(m);
+        br.last_motion_stamp = m.stamp;
+        ++stats_[br.motion_instance].measurements;
+        break;
+      }
+      case Consumer::kFactor:
+        ++stats_[c.index].measurements;
+        current_instance_ = c.index;
+        instances_[c.index].plugin->OnMeasurement(m, *this);
+        break;
+      case Consumer::kTruth:
+        bodies_[c.index].truth.Add(m);
+        break;
+    }
+  }
+}
+
+void Session::CreateStatesUpTo(Time t, bool final_pass) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    BodyRuntime& br = bodies_[b];
+    if (!br.started || br.period <= 0) continue;
+    while (br.next_stamp <= t && (!final_pass || br.next_stamp <= br.last_motion_stamp)) {
+      CreateState(static_cast<int>(b), br.next_stamp);
+      br.next_stamp += br.period;
+    }
+  }
+}
+
+void Session::CreateState(int body, Time stamp) {
+  BodyRuntime& br = bodies_[body];
+  const auto& states = graph_.States(body);
+  NavState guess = states.empty() ? InitialFirstState(body) : graph_.Get(states.back().ref);
+  const bool has_previous = !states.empty();
+  StateInfo previous = has_previous ? states.back() : StateInfo{};
+  StateRef ref = graph_.AddState(body, stamp, guess);
+  StateInfo info{ref, stamp};
+  if (has_previous && br.motion) {
+    current_instance_ = br.motion_instance;
+    br.motion->OnNewState(previous, info, *this);
+  }
+  for (int f : br.followers) CreateState(f, stamp);
+  for (std::size_t i = 0; i < instances_.size(); ++i) {
+    if (!instances_[i].plugin) continue;
+    current_instance_ = static_cast<int>(i);
+    instances_[i].plugin->OnNewState(info, *this);
+  }
+  if (!pending_.empty()) {
+    std::vector<Request> still;
+    for (auto& r : pending_)
+      if (!TryResolve(r, false)) still.push_back(std::move(r));
+    pending_ = std::move(still);
+  }
+}
+
+NavState Session::InitialFirstState(int body) const {
+  const BodyConfig& bc = *bodies_[body].cfg;
+  const Params& in = bc.initial;
+  NavState x;
+  x.ba = in.Vector3("accel_bias");
+  x.bg = in.Vector3("gyro_bias");
+  if (in.String("from") == "values") {
+    Eigen::Vector3d rpy = in.Vector3("attitude_rpy_deg") * M_PI / 180.0;
+    x.q_WB = Eigen::Quaterniond(so3::FromRollPitchYaw(rpy[0], rpy[1], rpy[2]));
+    x.p_W = in.Vector3("position");
+    x.v_W = in.Vector3("velocity");
+  }
+  return x;
+}
+
+void Session::InitialiseEstimates() {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const BodyRuntime& br = bodies_[b];
+    const auto& states = graph_.States(static_cast<int>(b));
+    if (states.empty()) continue;
+    const Params& in = br.cfg->initial;
+    const bool from_truth = in.String("from") == "truth";
+    const bool guess_truth = in.String("guess") == "truth";
+    auto truth_at = [&](Time t) -> std::optional<NavState> {
+      auto x = br.truth.At(t);
+      if (x) {
+        x->ba = in.Vector3("accel_bias");
+        x->bg = in.Vector3("gyro_bias");
+      }
+      return x;
+    };
+    NavState x0 = InitialFirstState(static_cast<int>(b));
+    if (from_truth || br.cfg->position_only) {
+      auto xt = truth_at(states[0].stamp);
+      if (!xt && from_truth)
+        throw DataError("bodies." + br.cfg->name + ".initial.from: truth: the truth topic '" +
+                        br.cfg->truth_topic + "' has no pose at the first state time " +
+                        FormatSeconds(states[0].stamp) + " s" +
+                        (br.truth.empty() ? " (no truth at all)"
+                                          : " (truth covers " + FormatSeconds(br.truth.first()) + " to " +
+                                                FormatSeconds(br.truth.last()) + " s)"));
+      if (xt) x0 = *xt;
+    }
+    graph_.Set(states[0].ref, x0);
+    for (std::size_t k = 1; k < states.size(); ++k) {
+      NavState prev = graph_.Get(states[k - 1].ref);
+      std::optional<NavState> guess;
+      if (guess_truth || br.cfg->position_only) guess = truth_at(states[k].stamp);
+      if (!guess && br.motion) {
+        auto pred = br.motion->Predictor(states[k - 1].stamp, states[k].stamp, prev);
+        NavState x;
+        if (pred && pred->Predict(prev, &x, nullptr)) guess = x;
+      }
+      graph_.Set(states[k].ref, guess ? *guess : prev);
+    }
+  }
+}
+
+void Session::AddFirstStatePriors() {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const BodyConfig& bc = *bodies_[b].cfg;
+    const auto& states = graph_.States(static_cast<int>(b));
+    if (states.empty()) continue;
+    const Params& pr = bc.prior;
+    NavState::Tangent sig;
+    sig.segment<3>(NavState::kPhi) = pr.Vector3("attitude_deg") * M_PI / 180.0;
+    sig.segment<3>(NavState::kP) = pr.Vector3("position");
+    sig.segment<3>(NavState::kV) = pr.Vector3("velocity");
+    sig.segment<3>(NavState::kBa) = pr.Vector3("accel_bias");
+    sig.segment<3>(NavState::kBg) = pr.Vector3("gyro_bias");
+    if (bc.position_only) {
+      NavState::Tangent only_p = NavState::Tangent::Zero();
+      only_p.segment<3>(NavState::kP) = sig.segment<3>(NavState::kP);
+      sig = only_p;
+    }
+    if ((sig.array() > 0).count() == 0) continue;
+    current_instance_ = static_cast<int>(stats_.size());
+    stats_.push_back({bc.name + ".prior", "(engine)", "prior"});
+    instances_.push_back({});
+    AddOn({states[0].ref}, std::make_unique<StatePrior>(graph_.Get(states[0].ref), sig), nullptr);
+  }
+}
+
+void Session::AddAt(Time stamp, const std::vector<int>& bodies,
+                    std::unique_ptr<StateResidual> residual, const Measurement* m) {
+  const std::string& who = stats_.at(current_instance_).name;
+  if (!residual || residual->NumStates() != static_cast<int>(bodies.size()))
+    throw PluginError("factor instance '" + who + "': AddAt with " + std::to_string(bodies.size()) +
+                      " bodies for a residual on " +
+                      (residual ? std::to_string(residual->NumStates()) : "no") + " states");
+  for (int b : bodies)
+    if (b < 0 || b >= graph_.NumBodies())
+      throw PluginError("factor instance '" + who + "': AddAt on an unknown body id " + std::to_string(b));
+  Request r{stamp, bodies, std::shared_ptr<StateResidual>(std::move(residual)), current_instance_,
+            m ? m->origin : std::string()};
+  if (!TryResolve(r, data_done_)) pending_.push_back(std::move(r));
+}
+
+bool Session::TryResolve(Request& r, bool final_pass) {
+  InstanceStats& st = stats_.at(r.instance);
+  const Instance& inst = instances_.at(r.instance);
+  std::vector<StateRef> refs;
+  std::vector<Time> times;
+  std::vector<StateCost::Slot> slots;
+  for (int b : r.bodies) {
+    const BodyRuntime& br = bodies_[b];
+    const auto& states = graph_.States(b);
+    int idx = graph_.StateAtOrBefore(b, r.stamp);
+    if (idx < 0) {
+      ++st.skipped["before the first state of " + br.cfg->name];
+      return true;
+    }
+    const StateInfo& si = states[idx];
+    Time period = br.period > 0 ? br.period
+                 : (!br.cfg->follow.empty() ? bodies_[pipeline_.BodyIndex(br.cfg->follow)].period : 0);
+    StateCost::Slot slot;
+    StateRef use = si.ref;
+    const bool is_last = idx + 1 == static_cast<int>(states.size());
+    if (si.stamp != r.stamp) {
+      if (inst.nearest || !br.motion) {
+        if (is_last && !final_pass) return false;  // wait for the next state
+        if (!is_last && states[idx + 1].stamp - r.stamp < r.stamp - si.stamp) use = states[idx + 1].ref;
+        if (is_last && period > 0 && r.stamp - si.stamp > period) {
+          ++st.skipped["after the last state of " + br.cfg->name];
+          return true;
+        }
+      } else {
+        if (is_last && final_pass && period > 0 && r.stamp - si.stamp > period) {
+          ++st.skipped["after the last state of " + br.cfg->name];
+          return true;
+        }
+        auto pred = br.motion->Predictor(si.stamp, r.stamp, graph_.Get(si.ref));
+        if (!pred) {
+          ++st.skipped["no motion data to predict " + br.cfg->name + " at the measurement time"];
+          return true;
+        }
+        slot.predictor = std::move(pred);
+      }
+    }
+    refs.push_back(use);
+    times.push_back(slot.predictor ? r.stamp : states[use.index].stamp);
+    slots.push_back(std::move(slot));
+  }
+  GraphFactor f;
+  f.cost = std::make_unique<StateCost>(r.residual, std::move(slots));
+  f.states = std::move(refs);
+  f.slot_times = std::move(times);
+  f.instance = r.instance;
+  f.loss = inst.loss.get();
+  f.stamp = r.stamp;
+  f.origin = r.origin;
+  if (inst.gate > 0)
+    f.gate = boost::math::quantile(boost::math::chi_squared(r.residual->Dimension()), inst.gate);
+  graph_.AddFactor(std::move(f));
+  ++st.factors;
+  return true;
+}
+
+void Session::AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateResidual> residual,
+                    const Measurement* m) {
+  const std::string& who = stats_.at(current_instance_).name;
+  if (!residual || residual->NumStates() != static_cast<int>(states.size()))
+    throw PluginError("'" + who + "': AddOn with " + std::to_string(states.size()) +
+                      " states for a residual on " +
+                      (residual ? std::to_string(residual->NumStates()) : "no") + " states");
+  std::vector<Time> times;
+  for (const auto& s : states) {
+    if (s.body < 0 || s.body >= graph_.NumBodies() || s.index < 0 ||
+        s.index >= static_cast<int>(graph_.States(s.body).size()))
+      throw PluginError("'" + who + "': AddOn on a state that does not exist");
+    times.push_back(graph_.States(s.body)[s.index].stamp);
+  }
+  const Instance& inst = instances_.at(current_instance_);
+  GraphFactor f;
+  f.cost = std::make_unique<StateCost>(std::shared_ptr<StateResidual>(std::move(residual)),
+                                       std::vector<StateCost::Slot>(states.size()));
+  f.states = states;
+  f.slot_times = times;
+  f.instance = current_instance_;
+  f.loss = inst.loss.get();
+  f.stamp = times.empty() ? 0 : times.back();
+  f.origin = m ? m->origin : std::string();
+  if (inst.gate > 0)
+    f.gate = boost::math::quantile(boost::math::chi_squared(f.cost->num_residuals()), inst.gate);
+  graph_.AddFactor(std::move(f));
+  ++stats_[current_instance_].factors;
+}
+
+void Session::Skip(const Measurement&, const std::string& reason) {
+  ++stats_.at(current_instance_).skipped[reason];
+}
+
+void Session::RefreshPredictors() {
+  for (auto& f : graph_.factors()) {
+    auto& slots = f.cost->slots();
+    for (std::size_t k = 0; k < slots.size(); ++k) {
+      if (!slots[k].predictor) continue;
+      const StateRef& s = f.states[k];
+      const BodyRuntime& br = bodies_[s.body];
+      auto pred = br.motion->Predictor(graph_.States(s.body)[s.index].stamp, f.slot_times[k], graph_.Get(s));
+      if (pred) slots[k].predictor = std::move(pred);
+    }
+  }
+}
+
+void Session::Solve() {
+  smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
+  auto solve = [&]() {
+    SolveReport r = smoother_->Solve(graph_);
+    report_.solves.push_back(r);
+    if (!r.usable)
+      throw Error("the solver failed (" + r.termination + "): " + r.message +
+                  " -- the problem may be under-constrained (check that every state is observed, "
+                  "and the first-state priors in bodies.<name>.prior)");
+  };
+  solve();
+  bool gated = false;
+  for (auto& f : graph_.factors())
+    if (f.gate > 0) {
+      double chi2 = graph_.SquaredResidual(f);
+      if (chi2 > f.gate || chi2 < 0) {
+        f.rejected = true;
+        ++stats_[f.instance].rejected;
+        gated = true;
+      }
+    }
+  if (gated) solve();
+  const int rounds = static_cast<int>(pipeline_.estimator.Int("relinearize_rounds"));
+  for (int round = 1; round < rounds; ++round) {
+    bool changed = false;
+    for (auto& br : bodies_) {
+      if (!br.motion) continue;
+      current_instance_ = br.motion_instance;
+      changed = br.motion->Relinearize(*this) || changed;
+    }
+    if (!changed) break;
+    RefreshPredictors();
+    solve();
+  }
+}
+
+void Session::CollectStats() {
+  for (auto& f : graph_.factors()) {
+    if (f.rejected) continue;
+    double chi2 = graph_.SquaredResidual(f);
+    InstanceStats& st = stats_.at(f.instance);
+    st.chi2 += chi2;
+    st.dof += f.cost->num_residuals();
+  }
+}
+
+}  // namespace kestrel

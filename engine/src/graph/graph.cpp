@@ -1,0 +1,51 @@
+#include "graph/graph.hpp"
+
+#include <algorithm>
+
+namespace kestrel {
+
+int Graph::AddBody(const std::string& name, bool position_only) {
+  Body b;
+  b.name = name;
+  b.position_only = position_only;
+  bodies_.push_back(std::move(b));
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+StateRef Graph::AddState(int body, Time stamp, const NavState& guess) {
+  Body& b = bodies_.at(body);
+  StateBlocks blocks;
+  blocks.stamp = stamp;
+  blocks.Set(guess);
+  b.blocks.push_back(blocks);
+  StateRef ref{body, static_cast<int>(b.states.size())};
+  b.states.push_back({ref, stamp});
+  return ref;
+}
+
+int Graph::StateAtOrBefore(int body, Time t) const {
+  const auto& s = bodies_.at(body).states;
+  auto it = std::upper_bound(s.begin(), s.end(), t,
+                             [](Time v, const StateInfo& i) { return v < i.stamp; });
+  return static_cast<int>(it - s.begin()) - 1;
+}
+
+std::vector<double*> Graph::ParameterBlocks(const GraphFactor& f) {
+  std::vector<double*> blocks;
+  for (const auto& s : f.states) {
+    StateBlocks& b = Blocks(s);
+    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) blocks.push_back(b.Block(k));
+  }
+  return blocks;
+}
+
+double Graph::SquaredResidual(const GraphFactor& f) {
+  std::vector<double*> blocks = ParameterBlocks(f);
+  std::vector<double> r(f.cost->num_residuals());
+  if (!f.cost->Evaluate(blocks.data(), r.data(), nullptr)) return -1.0;
+  double s = 0;
+  for (double v : r) s += v * v;
+  return s;
+}
+
+}  // namespace kestrel

@@ -1,0 +1,68 @@
+// The factor graph: state variables of every body (as Ceres parameter
+// blocks) and factors (a StateCost, the states it touches, its loss, the
+// instance it came from). Estimators read and solve it; it knows no sensor.
+#pragma once
+
+#include <ceres/loss_function.h>
+
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/state_blocks.hpp"
+#include "graph/state_cost.hpp"
+#include "kestrel/factor_context.hpp"
+
+namespace kestrel {
+
+struct GraphFactor {
+  std::unique_ptr<StateCost> cost;
+  std::vector<StateRef> states;   ///< the graph state of each slot
+  std::vector<Time> slot_times;   ///< when each slot is evaluated (== state time if not predicted)
+  int instance = -1;              ///< index into the session's instances
+  ceres::LossFunction* loss = nullptr;  ///< not owned
+  Time stamp = 0;
+  double gate = 0;                ///< reject when r^T r exceeds this (0: no gate)
+  bool rejected = false;          ///< by the gate
+  std::string origin;             ///< measurement origin, for messages
+};
+
+class Graph {
+ public:
+  struct Body {
+    std::string name;
+    bool position_only = false;
+    std::deque<StateBlocks> blocks;  ///< stable addresses
+    std::vector<StateInfo> states;
+  };
+
+  int AddBody(const std::string& name, bool position_only);
+  StateRef AddState(int body, Time stamp, const NavState& guess);
+
+  int NumBodies() const { return static_cast<int>(bodies_.size()); }
+  const Body& body(int b) const { return bodies_.at(b); }
+  StateBlocks& Blocks(const StateRef& s) { return bodies_.at(s.body).blocks.at(s.index); }
+  const StateBlocks& Blocks(const StateRef& s) const { return bodies_.at(s.body).blocks.at(s.index); }
+  NavState Get(const StateRef& s) const { return Blocks(s).Get(); }
+  void Set(const StateRef& s, const NavState& x) { Blocks(s).Set(x); }
+  const std::vector<StateInfo>& States(int b) const { return bodies_.at(b).states; }
+
+  /// Index of the last state of `body` with stamp <= t, or -1.
+  int StateAtOrBefore(int body, Time t) const;
+
+  void AddFactor(GraphFactor f) { factors_.push_back(std::move(f)); }
+  std::vector<GraphFactor>& factors() { return factors_; }
+  const std::vector<GraphFactor>& factors() const { return factors_; }
+
+  /// The parameter blocks of a factor, five per slot.
+  std::vector<double*> ParameterBlocks(const GraphFactor& f);
+  /// Squared norm of the whitened residual at the current values (no loss).
+  double SquaredResidual(const GraphFactor& f);
+
+ private:
+  std::vector<Body> bodies_;
+  std::vector<GraphFactor> factors_;
+};
+
+}  // namespace kestrel

@@ -1,0 +1,163 @@
+#include "io/run_outputs.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "evaluation/trajectory_metrics.hpp"
+#include "io/atomic_file.hpp"
+
+namespace kestrel {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+json Stats(const AxisStats& s) { return {{"rms", s.rms}, {"max", s.max}}; }
+
+json MetricsJson(const TrajectoryMetrics& m) {
+  json j;
+  j["samples"] = m.samples;
+  j["position_m"] = {{"x", Stats(m.position_axes[0])}, {"y", Stats(m.position_axes[1])},
+                     {"z", Stats(m.position_axes[2])}, {"3d", Stats(m.position_3d)}};
+  j["velocity_mps"] = {{"3d", Stats(m.velocity_3d)}};
+  j["attitude_rad"] = {{"roll", Stats(m.attitude_rpy[0])}, {"pitch", Stats(m.attitude_rpy[1])},
+                       {"yaw", Stats(m.attitude_rpy[2])}, {"angle", Stats(m.attitude_angle)}};
+  j["attitude_definition"] = "roll/pitch/yaw: Euler angles (R = Rz*Ry*Rx) of estimate minus truth, wrapped; angle: |Log(R_true^T R_est)|";
+  return j;
+}
+
+}  // namespace
+
+std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir) {
+  EnsureDirectory(dir);
+  std::string path = (fs::path(dir) / "pipeline.resolved.yaml").string();
+  WriteFileAtomically(path, "# resolved from " + pipeline.file + " (extends merged, --set applied)\n" +
+                                config::ToYaml(pipeline.tree));
+  return path;
+}
+
+std::vector<std::string> WriteRunOutputs(const Session& session, const std::string& dir) {
+  EnsureDirectory(dir);
+  const Pipeline& p = session.pipeline();
+  const Graph& g = session.graph();
+  const RunReport& rep = session.report();
+  std::vector<std::string> written;
+  std::vector<std::string> formats = p.outputs.StringList("trajectory");
+  auto wants = [&](const char* f) { return std::find(formats.begin(), formats.end(), f) != formats.end(); };
+
+  json summary;
+  summary["pipeline"] = p.name;
+  summary["pipeline_file"] = p.file;
+  for (int b = 0; b < g.NumBodies(); ++b) {
+    const auto& body = g.body(b);
+    const auto& states = g.States(b);
+    std::vector<EstimatedState> est;
+    for (const auto& s : states) est.push_back({s.stamp, g.Get(s.ref)});
+    const bool with_sigma = !rep.sigmas.empty() && rep.sigmas[b].size() == states.size();
+    if (wants("tum")) {
+      std::ostringstream os;
+      for (const auto& e : est) {
+        os << FormatSeconds(e.stamp) << ' ' << Num(e.x.p_W.x()) << ' ' << Num(e.x.p_W.y()) << ' '
+           << Num(e.x.p_W.z()) << ' ' << Num(e.x.q_WB.x()) << ' ' << Num(e.x.q_WB.y()) << ' '
+           << Num(e.x.q_WB.z()) << ' ' << Num(e.x.q_WB.w()) << '\n';
+      }
+      std::string path = (fs::path(dir) / ("trajectory_" + body.name + ".tum")).string();
+      WriteFileAtomically(path, os.str());
+      written.push_back(path);
+    }
+    if (wants("csv")) {
+      std::ostringstream os;
+      os << "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz";
+      if (with_sigma)
+        os << ",sig_rx,sig_ry,sig_rz,sig_px,sig_py,sig_pz,sig_vx,sig_vy,sig_vz,sig_bax,sig_bay,sig_baz,sig_bgx,sig_bgy,sig_bgz";
+      os << '\n';
+      for (std::size_t k = 0; k < est.size(); ++k) {
+        const NavState& x = est[k].x;
+        os << FormatSeconds(est[k].stamp);
+        for (double v : {x.p_W.x(), x.p_W.y(), x.p_W.z(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.q_WB.w(),
+                         x.v_W.x(), x.v_W.y(), x.v_W.z(), x.ba.x(), x.ba.y(), x.ba.z(), x.bg.x(),
+                         x.bg.y(), x.bg.z()})
+          os << ',' << Num(v);
+        if (with_sigma)
+          for (int i = 0; i < NavState::kTangentDim; ++i) os << ',' << Num(rep.sigmas[b][k][i]);
+        os << '\n';
+      }
+      std::string path = (fs::path(dir) / ("states_" + body.name + ".csv")).string();
+      WriteFileAtomically(path, os.str());
+      written.push_back(path);
+    }
+    json jb;
+    jb["states"] = states.size();
+    if (!states.empty()) {
+      jb["first_state_s"] = ToSeconds(states.front().stamp);
+      jb["last_state_s"] = ToSeconds(states.back().stamp);
+      const NavState& xl = est.back().x;
+      jb["final"] = {{"position", {xl.p_W.x(), xl.p_W.y(), xl.p_W.z()}},
+                     {"accel_bias", {xl.ba.x(), xl.ba.y(), xl.ba.z()}},
+                     {"gyro_bias", {xl.bg.x(), xl.bg.y(), xl.bg.z()}}};
+      if (with_sigma) {
+        const auto& s = rep.sigmas[b].back();
+        auto arr = [&](int o) {
+          json a = json::array();
+          for (int i = 0; i < 3; ++i) a.push_back(std::isfinite(s[o + i]) ? json(s[o + i]) : json(nullptr));
+          return a;
+        };
+        jb["final"]["accel_bias_sigma"] = arr(NavState::kBa);
+        jb["final"]["gyro_bias_sigma"] = arr(NavState::kBg);
+        jb["final"]["position_sigma"] = arr(NavState::kP);
+      }
+    }
+    const TruthTrack& truth = session.truth(b);
+    if (!truth.empty()) jb["metrics"] = MetricsJson(ComputeMetrics(est, truth));
+    summary["bodies"][body.name] = jb;
+  }
+  long total_factors = 0;
+  for (const auto& st : rep.instances) {
+    json ji;
+    ji["plugin"] = st.plugin;
+    ji["kind"] = st.kind;
+    ji["measurements"] = st.measurements;
+    ji["factors"] = st.factors;
+    ji["rejected"] = st.rejected;
+    ji["skipped"] = st.skipped;
+    ji["chi2_per_dof"] = st.dof ? json(st.chi2 / st.dof) : json(nullptr);
+    summary["factors"][st.name] = ji;
+    total_factors += st.factors;
+  }
+  summary["total_factors"] = total_factors;
+  summary["measurements"] = rep.measurements;
+  summary["data_span_s"] = {ToSeconds(rep.first_stamp), ToSeconds(rep.last_stamp)};
+  json solves = json::array();
+  int iterations = 0;
+  for (const auto& s : rep.solves) {
+    solves.push_back({{"iterations", s.iterations}, {"initial_cost", s.initial_cost},
+                      {"final_cost", s.final_cost}, {"termination", s.termination},
+                      {"seconds", s.seconds}});
+    iterations += s.iterations;
+  }
+  summary["solver"] = {{"solves", solves},
+                       {"iterations", iterations},
+                       {"initial_cost", rep.solves.empty() ? 0.0 : rep.solves.front().initial_cost},
+                       {"final_cost", rep.solves.empty() ? 0.0 : rep.solves.back().final_cost}};
+  if (!rep.covariance_error.empty()) summary["covariance_error"] = rep.covariance_error;
+  summary["wall_time_s"] = rep.wall_seconds;
+  summary["read_time_s"] = rep.read_seconds;
+  if (p.outputs.Bool("summary")) {
+    std::string path = (fs::path(dir) / "summary.json").string();
+    WriteFileAtomically(path, summary.dump(2) + "\n");
+    written.push_back(path);
+  }
+  return written;
+}
+
+}  // namespace kestrel

@@ -1,0 +1,22 @@
+// What a run writes into its output folder:
+//   pipeline.resolved.yaml      the pipeline after extends and --set
+//   trajectory_<body>.tum       t x y z qx qy qz qw (seconds, m, Hamilton quaternion R_WB)
+//   states_<body>.csv           t, position, quaternion, velocity, biases (+ 1-sigma columns with
+//                               estimator.covariance: true)
+//   summary.json                counts, solver report, timings, metrics against truth
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "estimation/session.hpp"
+
+namespace kestrel {
+
+/// Writes the resolved pipeline first (before the run, so a failed run keeps it).
+std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir);
+
+/// Writes every result file; returns their paths.
+std::vector<std::string> WriteRunOutputs(const Session& session, const std::string& dir);
+
+}  // namespace kestrel

@@ -1,0 +1,382 @@
+#include "pipeline/pipeline.hpp"
+
+#include <filesystem>
+
+#include "config/validate.hpp"
+
+namespace kestrel {
+using config::Child;
+using config::Node;
+
+int Pipeline::BodyIndex(const std::string& n) const {
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+ParamSchema SolverSchema() {
+  ParamSchema s;
+  s.Int("max_iterations", "", "maximum Levenberg-Marquardt iterations per solve").Default(100).Min(1);
+  s.Double("function_tolerance", "", "relative cost change that ends a solve").Default(1e-8).Min(0);
+  s.Double("gradient_tolerance", "", "max-norm of the gradient that ends a solve").Default(1e-12).Min(0);
+  s.Double("parameter_tolerance", "", "relative step size that ends a solve").Default(1e-10).Min(0);
+  s.Enum("linear_solver", {"sparse_normal_cholesky", "sparse_schur", "dense_qr", "dense_normal_cholesky", "iterative_schur", "cgnr"},
+         "Ceres linear solver").Default("sparse_normal_cholesky");
+  s.Int("num_threads", "", "threads for Jacobian evaluation and linear algebra").Default(1).Min(1);
+  s.Bool("verbose", "print Ceres' per-iteration progress").Default(false);
+  return s;
+}
+
+ParamSchema EstimatorSchema() {
+  ParamSchema s;
+  s.Enum("type", {"batch"}, "batch: every state of the run in one sparse solve").Default("batch");
+  s.Struct("solver", SolverSchema(), "Ceres solver options");
+  s.Int("relinearize_rounds", "", "solves after which motion models may re-linearise (e.g. re-preintegrate IMU at new biases)").Default(3).Min(1);
+  s.Bool("covariance", "compute marginal covariances of every state (written to the state CSV and the summary)").Default(false);
+  return s;
+}
+
+ParamSchema InitialSchema() {
+  ParamSchema s;
+  s.Enum("from", {"truth", "values"},
+         "first state from the body's truth topic, or from the values below").Default("values");
+  s.Enum("guess", {"predict", "truth"},
+         "initial guess of the later states: predicted by the motion model, or from truth").Default("predict");
+  s.Vector("attitude_rpy_deg", 3, "deg", "roll, pitch, yaw of R_WB (values)").Default({0, 0, 0});
+  s.Vector("position", 3, "m", "world position (values)").Default({0, 0, 0});
+  s.Vector("velocity", 3, "m/s", "world velocity (values)").Default({0, 0, 0});
+  s.Vector("accel_bias", 3, "m/s^2", "accelerometer bias, body frame (values and truth)").Default({0, 0, 0});
+  s.Vector("gyro_bias", 3, "rad/s", "gyroscope bias, body frame (values and truth)").Default({0, 0, 0});
+  return s;
+}
+
+ParamSchema PriorSchema() {
+  ParamSchema s;
+  s.Vector("attitude_deg", 3, "deg", "prior sigma on the first state's attitude (0: none)").Broadcast().Default(0.0).Min(0);
+  s.Vector("position", 3, "m", "prior sigma on the first position (0: none)").Broadcast().Default(0.0).Min(0);
+  s.Vector("velocity", 3, "m/s", "prior sigma on the first velocity (0: none)").Broadcast().Default(0.0).Min(0);
+  s.Vector("accel_bias", 3, "m/s^2", "prior sigma on the first accelerometer bias (0: none)").Broadcast().Default(0.5).Min(0);
+  s.Vector("gyro_bias", 3, "rad/s", "prior sigma on the first gyroscope bias (0: none)").Broadcast().Default(0.05).Min(0);
+  return s;
+}
+
+ParamSchema OutputsSchema() {
+  ParamSchema s;
+  s.String("dir", "output folder, relative to the working directory; ${name} is the pipeline name").Default("results/${name}");
+  s.StringList("trajectory", "trajectory files per body: tum (t x y z qx qy qz qw), csv (with velocity and biases)").Default("tum");
+  s.Bool("summary", "write summary.json").Default(true);
+  return s;
+}
+
+ParamSchema RobustSchema() {
+  ParamSchema s;
+  s.Enum("loss", {"none", "huber", "cauchy", "tukey", "soft_l1", "arctan"}, "robust loss on the whitened residual").Default("none");
+  s.Double("scale", "", "loss scale, in units of the whitened residual (sigmas)").Default(1.0).Min(0, false);
+  return s;
+}
+
+ParamSchema GateSchema() {
+  ParamSchema s;
+  s.Double("chi2", "", "reject a measurement whose normalised innovation exceeds this chi-square quantile (probability, e.g. 0.99)").Min(0, false).Max(1, false);
+  return s;
+}
+
+ParamSchema StatesSchema() {
+  ParamSchema s;
+  s.Double("rate_hz", "Hz", "states at this fixed rate, from the first motion measurement").Min(0, false).Optional();
+  s.String("follow", "one state at each state time of that body").Optional();
+  return s;
+}
+
+const std::vector<std::string>& FactorReservedKeys() {
+  static const std::vector<std::string> keys = {"plugin", "topic", "body", "between", "enabled",
+                                                "robust", "gate", "association"};
+  return keys;
+}
+
+config::Node LoadPipelineTree(const std::string& file, const std::vector<std::string>& overrides) {
+  if (!std::filesystem::exists(file))
+    throw ConfigError(SourceLocation{file}, "", "pipeline file not found");
+  Node tree = config::LoadWithExtends(file);
+  for (const auto& o : overrides) config::ApplyOverride(tree, o);
+  return tree;
+}
+
+std::vector<std::string> PipelinePluginPaths(const Node& tree) {
+  std::vector<std::string> out;
+  const Node* pp = tree.Find("plugin_paths");
+  if (!pp) return out;
+  auto add = [&](const Node& n) {
+    if (n.IsScalar()) out.push_back(config::ResolvePath(n.scalar, n.where));
+  };
+  if (pp->IsSequence())
+    for (const auto& i : pp->items) add(i);
+  else
+    add(*pp);
+  return out;
+}
+
+namespace {
+
+std::string ScalarOr(const Node* n, const std::string& fallback) {
+  return n && n->IsScalar() ? n->scalar : fallback;
+}
+
+/// Looks up the plugin named by `section.plugin` (or `source`), checks its
+/// role and validates the rest of the section against its schema.
+bool ParsePluginSection(const Node& section, const std::string& path, const char* plugin_key,
+                        PluginRole role, const std::vector<std::string>& reserved,
+                        const PluginRegistry& registry, DiagnosticSink& sink, PluginSection* out) {
+  out->where = section.where;
+  const Node* pn = section.Find(plugin_key);
+  if (!pn || !pn->IsScalar()) {
+    sink.Add(pn ? pn->where : section.where, Child(path, plugin_key),
+             std::string("expected the name of a ") + PluginRoleName(role) + " plugin" +
+                 (pn ? ", found " + pn->Describe() : ", found nothing"));
+    return false;
+  }
+  const LoadedPlugin* lp = registry.Find(pn->scalar);
+  if (!lp) {
+    std::vector<std::string> names;
+    std::string list;
+    for (const auto* p : registry.All())
+      if (p->d().role == role) {
+        names.push_back(p->d().name);
+        list += (list.empty() ? "" : ", ") + p->d().name;
+      }
+    sink.Add(pn->where, Child(path, plugin_key),
+             "no " + std::string(PluginRoleName(role)) + " plugin named '" + pn->scalar + "'" +
+                 config::DidYouMean(pn->scalar, names) + "; found: " + (list.empty() ? "none" : list));
+    return false;
+  }
+  if (lp->d().role != role) {
+    sink.Add(pn->where, Child(path, plugin_key),
+             "plugin '" + pn->scalar + "' (" + lp->file + ") is a " + PluginRoleName(lp->d().role) +
+                 " plugin, expected a " + PluginRoleName(role) + " plugin");
+    return false;
+  }
+  out->plugin = lp;
+  std::set<std::string> res(reserved.begin(), reserved.end());
+  res.insert(plugin_key);
+  out->params = config::Validate(section, lp->d().schema, path, sink, res);
+  return true;
+}
+
+void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticSink& sink,
+               BodyConfig* b) {
+  const std::string path = "bodies." + e.key;
+  b->name = e.key;
+  b->where = e.value.where;
+  const Node& n = e.value;
+  if (!n.IsMap()) {
+    sink.Add(n.where, path, "expected a mapping (kind, motion, states, truth, initial, prior), found " + n.Describe());
+    return;
+  }
+  config::CheckKeys(n, {"kind", "motion", "states", "truth", "initial", "prior"}, path, sink);
+  std::string kind = ScalarOr(n.Find("kind"), "nav");
+  if (kind != "nav" && kind != "position")
+    sink.Add(n.Find("kind")->where, path + ".kind", "expected nav or position, found '" + kind + "'");
+  b->position_only = kind == "position";
+  if (const Node* m = n.Find("motion")) {
+    if (!m->IsMap()) {
+      sink.Add(m->where, path + ".motion", "expected a mapping {plugin, topic, ...}, found " + m->Describe());
+    } else {
+      MotionConfig mc;
+      const Node* t = m->Find("topic");
+      if (!t || !t->IsScalar())
+        sink.Add(t ? t->where : m->where, path + ".motion.topic", "expected the motion model's topic name");
+      else {
+        mc.topic = t->scalar;
+        mc.topic_where = t->where;
+      }
+      if (ParsePluginSection(*m, path + ".motion", "plugin", PluginRole::kMotionModel, {"topic"},
+                             registry, sink, &mc))
+        b->motion = std::move(mc);
+    }
+    if (b->position_only)
+      sink.Add(m->where, path + ".motion", "a body of kind position has no motion model");
+  }
+  Node empty = Node::Map(n.where);
+  const Node* st = n.Find("states");
+  Params states = config::Validate(st ? *st : empty, StatesSchema(), path + ".states", sink);
+  if (states.Has("rate_hz")) b->rate_hz = states.Double("rate_hz");
+  if (states.Has("follow")) b->follow = states.String("follow");
+  if (b->rate_hz > 0 && !b->follow.empty())
+    sink.Add(st->where, path + ".states", "give either rate_hz or follow, not both");
+  if (b->rate_hz <= 0 && b->follow.empty())
+    sink.Add(st ? st->where : n.where, path + ".states", "expected rate_hz (Hz) or follow (a body name)");
+  if (b->rate_hz > 0 && !b->motion)
+    sink.Add(st->where, path + ".states.rate_hz", "states at a fixed rate need a motion model (bodies." + e.key + ".motion); use follow instead");
+  if (const Node* t = n.Find("truth")) {
+    if (!t->IsScalar()) sink.Add(t->where, path + ".truth", "expected a topic name, found " + t->Describe());
+    else {
+      b->truth_topic = t->scalar;
+      b->truth_where = t->where;
+    }
+  }
+  const Node* in = n.Find("initial");
+  b->initial = config::Validate(in ? *in : empty, InitialSchema(), path + ".initial", sink);
+  const Node* pr = n.Find("prior");
+  b->prior = config::Validate(pr ? *pr : empty, PriorSchema(), path + ".prior", sink);
+  if (b->initial.Has("from") && b->truth_topic.empty() &&
+      (b->initial.String("from") == "truth" || b->initial.String("guess") == "truth"))
+    sink.Add(in ? in->where : n.where, path + ".initial",
+             "initial values from truth need a truth topic (bodies." + e.key + ".truth)");
+}
+
+void ParseFactor(const Node::Entry& e, const Pipeline& p, const PluginRegistry& registry,
+                 DiagnosticSink& sink, FactorConfig* f) {
+  const std::string path = "factors." + e.key;
+  f->name = e.key;
+  const Node& n = e.value;
+  if (!n.IsMap()) {
+    sink.Add(n.where, path, "expected a mapping {plugin, topic, body, ...}, found " + n.Describe());
+    return;
+  }
+  bool ok = ParsePluginSection(n, path, "plugin", PluginRole::kFactor, FactorReservedKeys(), registry, sink, f);
+  if (const Node* en = n.Find("enabled")) {
+    if (!config::ParseBool(*en, &f->enabled))
+      sink.Add(en->where, path + ".enabled", "expected true or false, found " + en->Describe());
+  }
+  if (const Node* t = n.Find("topic")) {
+    if (!t->IsScalar()) sink.Add(t->where, path + ".topic", "expected a topic name, found " + t->Describe());
+    f->topic = ScalarOr(t, "");
+    f->topic_where = t->where;
+  }
+  const Node* body = n.Find("body");
+  const Node* between = n.Find("between");
+  if (body && between) sink.Add(between->where, path + ".between", "give either body or between, not both");
+  if (body) {
+    if (!body->IsScalar()) sink.Add(body->where, path + ".body", "expected a body name, found " + body->Describe());
+    else f->bodies = {body->scalar};
+    f->bodies_where = body->where;
+  } else if (between) {
+    f->bodies_where = between->where;
+    if (!between->IsSequence() || between->items.size() != 2) {
+      sink.Add(between->where, path + ".between", "expected a list of two body names, found " + between->Describe());
+    } else {
+      for (const auto& i : between->items) f->bodies.push_back(ScalarOr(&i, ""));
+    }
+  }
+  for (const auto& b : f->bodies) {
+    if (p.BodyIndex(b) < 0) {
+      std::vector<std::string> names;
+      for (const auto& bb : p.bodies) names.push_back(bb.name);
+      sink.Add(f->bodies_where, path + (body ? ".body" : ".between"),
+               "no body named '" + b + "'" + config::DidYouMean(b, names) + " in bodies");
+    }
+  }
+  Node empty = Node::Map(n.where);
+  const Node* rb = n.Find("robust");
+  Params robust = config::Validate(rb ? *rb : empty, RobustSchema(), path + ".robust", sink);
+  if (robust.Has("loss")) f->loss = robust.String("loss");
+  if (robust.Has("scale")) f->loss_scale = robust.Double("scale");
+  if (const Node* g = n.Find("gate")) {
+    Params gate = config::Validate(*g, GateSchema(), path + ".gate", sink);
+    if (gate.Has("chi2")) f->gate_probability = gate.Double("chi2");
+  }
+  if (const Node* a = n.Find("association")) {
+    std::string v = ScalarOr(a, "");
+    if (v != "exact" && v != "nearest")
+      sink.Add(a->where, path + ".association", "expected exact or nearest, found " + a->Describe());
+    f->nearest = v == "nearest";
+  }
+  (void)ok;
+}
+
+}  // namespace
+
+Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRegistry& registry) {
+  Pipeline p;
+  p.file = file;
+  p.tree = tree;
+  DiagnosticSink sink;
+  const std::vector<std::string> top = {"kestrel", "name", "description", "plugin_paths", "data",
+                                        "frame", "bodies", "estimator", "factors", "outputs"};
+  config::CheckKeys(tree, top, "", sink);
+
+  const Node* ver = tree.Find("kestrel");
+  std::int64_t v = 0;
+  if (!ver) sink.Add(tree.where, "kestrel", "missing: the DSL version (kestrel: 1) must be the first key");
+  else if (!config::ParseInt(*ver, &v) || v != kPipelineDslVersion)
+    sink.Add(ver->where, "kestrel", "expected DSL version 1, found " + ver->Describe());
+
+  const Node* name = tree.Find("name");
+  if (!name || !name->IsScalar() || name->scalar.empty())
+    sink.Add(name ? name->where : tree.where, "name", "expected a pipeline name (used for the output folder)");
+  else
+    p.name = name->scalar;
+  p.plugin_paths = PipelinePluginPaths(tree);
+  if (const Node* pp = tree.Find("plugin_paths")) {
+    auto check = [&](const Node& n) {
+      if (!n.IsScalar()) sink.Add(n.where, "plugin_paths", "expected a folder path, found " + n.Describe());
+      else if (!std::filesystem::is_directory(config::ResolvePath(n.scalar, n.where)))
+        sink.Add(n.where, "plugin_paths", "folder not found: " + config::ResolvePath(n.scalar, n.where));
+    };
+    if (pp->IsSequence()) for (const auto& i : pp->items) check(i);
+    else check(*pp);
+  }
+
+  if (const Node* fr = tree.Find("frame")) {
+    p.frame = ScalarOr(fr, "");
+    if (p.frame != "enu" && p.frame != "ned")
+      sink.Add(fr->where, "frame", "expected enu or ned, found " + fr->Describe());
+  }
+
+  const Node* data = tree.Find("data");
+  if (!data || !data->IsMap())
+    sink.Add(data ? data->where : tree.where, "data", "expected a mapping {source: <data source plugin>, ...}");
+  else
+    ParsePluginSection(*data, "data", "source", PluginRole::kDataSource, {}, registry, sink, &p.data);
+
+  const Node* bodies = tree.Find("bodies");
+  if (!bodies || !bodies->IsMap() || bodies->entries.empty()) {
+    sink.Add(bodies ? bodies->where : tree.where, "bodies", "expected a mapping of body names to bodies");
+  } else {
+    for (const auto& e : bodies->entries) {
+      BodyConfig b;
+      ParseBody(e, registry, sink, &b);
+      p.bodies.push_back(std::move(b));
+    }
+    for (const auto& b : p.bodies)
+      if (!b.follow.empty()) {
+        int fi = p.BodyIndex(b.follow);
+        if (fi < 0 || b.follow == b.name)
+          sink.Add(b.where, "bodies." + b.name + ".states.follow", "expected another body's name, found '" + b.follow + "'");
+        else if (p.bodies[fi].rate_hz <= 0)
+          sink.Add(b.where, "bodies." + b.name + ".states.follow", "body '" + b.follow + "' must have states at a fixed rate");
+      }
+  }
+
+  Node empty = Node::Map(tree.where);
+  const Node* est = tree.Find("estimator");
+  p.estimator = config::Validate(est ? *est : empty, EstimatorSchema(), "estimator", sink);
+
+  if (const Node* factors = tree.Find("factors")) {
+    if (!factors->IsMap()) {
+      sink.Add(factors->where, "factors", "expected a mapping of factor instance names, found " + factors->Describe());
+    } else {
+      for (const auto& e : factors->entries) {
+        FactorConfig f;
+        ParseFactor(e, p, registry, sink, &f);
+        p.factors.push_back(std::move(f));
+      }
+    }
+  }
+
+  const Node* out = tree.Find("outputs");
+  p.outputs = config::Validate(out ? *out : empty, OutputsSchema(), "outputs", sink);
+  if (p.outputs.Has("trajectory"))
+    for (const auto& t : p.outputs.StringList("trajectory"))
+      if (t != "tum" && t != "csv")
+        sink.Add(p.outputs.Where("trajectory"), "outputs.trajectory", "expected tum and/or csv, found '" + t + "'");
+  if (p.outputs.Has("dir")) {
+    std::string dir = p.outputs.String("dir");
+    for (std::size_t pos; (pos = dir.find("${name}")) != std::string::npos;) dir.replace(pos, 7, p.name);
+    p.output_dir = dir;
+  }
+  sink.ThrowIfAny();
+  return p;
+}
+
+}  // namespace kestrel

@@ -1,0 +1,113 @@
+#include "csv_topic_reader.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "kestrel/error.hpp"
+
+namespace kestrel::csv {
+
+namespace {
+std::string Trim(const std::string& s) {
+  std::size_t a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  std::size_t b = s.find_last_not_of(" \t\r");
+  return s.substr(a, b - a + 1);
+}
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t comma = line.find(',', start);
+    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+}  // namespace
+
+TopicReader::TopicReader(std::string topic, std::string type, std::string path,
+                         std::vector<std::string> columns)
+    : topic_(std::move(topic)), type_(std::move(type)), path_(std::move(path)), in_(path_) {
+  if (!in_) throw DataError(path_ + ": cannot open the CSV file of topic '" + topic_ + "'");
+  std::string line;
+  if (!ReadLine(&line)) Fail("the file is empty (expected a header row)");
+  header_ = Split(line);
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    const std::string& h = header_[i];
+    if (h == "t" || h == "time" || h == "stamp") stamp_col_ = static_cast<int>(i);
+    if (h == "t_ns" || h == "time_ns" || h == "stamp_ns") {
+      stamp_col_ = static_cast<int>(i);
+      stamp_in_ns_ = true;
+    }
+  }
+  if (stamp_col_ < 0)
+    Fail("no stamp column in the header (expected t, time or stamp in seconds, or t_ns, time_ns or stamp_ns in nanoseconds)");
+  std::string missing;
+  for (const auto& c : columns) {
+    int found = -1;
+    for (std::size_t i = 0; i < header_.size(); ++i)
+      if (header_[i] == c) found = static_cast<int>(i);
+    if (found < 0) missing += (missing.empty() ? "" : ", ") + c;
+    value_cols_.push_back(found);
+  }
+  if (!missing.empty()) {
+    std::string have;
+    for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
+    Fail("missing column(s) " + missing + " for type " + type_ + "; the header has: " + have);
+  }
+}
+
+void TopicReader::Fail(const std::string& what) const {
+  throw DataError(path_ + ":" + std::to_string(line_no_) + ": topic '" + topic_ + "': " + what);
+}
+
+bool TopicReader::ReadLine(std::string* line) {
+  while (std::getline(in_, *line)) {
+    ++line_no_;
+    std::string t = Trim(*line);
+    if (t.empty() || t[0] == '#') continue;
+    return true;
+  }
+  return false;
+}
+
+std::optional<Measurement> TopicReader::Next() {
+  std::string line;
+  if (!ReadLine(&line)) {
+    if (rows_ == 0) Fail("the file has a header but no data rows");
+    return std::nullopt;
+  }
+  std::vector<std::string> f = Split(line);
+  if (f.size() < header_.size())
+    Fail("short row: " + std::to_string(f.size()) + " fields, the header has " + std::to_string(header_.size()));
+  if (f.size() > header_.size())
+    Fail("long row: " + std::to_string(f.size()) + " fields, the header has " + std::to_string(header_.size()));
+  Measurement m;
+  m.topic = topic_;
+  m.type = type_;
+  m.origin = path_ + ":" + std::to_string(line_no_);
+  std::optional<Time> stamp =
+      stamp_in_ns_ ? ParseNanoseconds(f[stamp_col_]) : ParseSeconds(f[stamp_col_]);
+  if (!stamp) Fail("column " + header_[stamp_col_] + ": '" + f[stamp_col_] + "' is not a valid stamp");
+  if (last_stamp_ && *stamp <= *last_stamp_)
+    Fail("stamp " + f[stamp_col_] + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
+         " s): stamps must increase");
+  m.stamp = *stamp;
+  last_stamp_ = stamp;
+  m.values.resize(static_cast<Eigen::Index>(value_cols_.size()));
+  for (std::size_t k = 0; k < value_cols_.size(); ++k) {
+    const std::string& s = f[value_cols_[k]];
+    char* end = nullptr;
+    double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size())
+      Fail("column " + header_[value_cols_[k]] + ": '" + s + "' is not a number");
+    if (!std::isfinite(v)) Fail("column " + header_[value_cols_[k]] + ": value is " + s + " (NaN/Inf not allowed)");
+    m.values[static_cast<Eigen::Index>(k)] = v;
+  }
+  ++rows_;
+  return m;
+}
+
+}  // namespace kestrel::csv

@@ -1,0 +1,1 @@
+kestrel_add_plugin(imu_preintegration SOURCES preintegration.cpp imu_factor.cpp imu_motion_model.cpp plugin.cpp)

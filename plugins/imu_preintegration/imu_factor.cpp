@@ -1,0 +1,144 @@
+#include "imu_factor.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "kestrel/so3.hpp"
+
+namespace kestrel::imu {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using so3::Skew;
+using Jacobian9 = Eigen::Matrix<double, 9, 15, Eigen::RowMajor>;
+using Jacobian6 = Eigen::Matrix<double, 6, 15, Eigen::RowMajor>;
+
+}  // namespace
+
+ImuFactor::ImuFactor(std::shared_ptr<const Preintegration> pim) : pim_(std::move(pim)) {
+  if (!pim_) {
+    std::fprintf(stderr, "%s:%d: ImuFactor: null preintegration\n", __FILE__, __LINE__);
+    std::abort();
+  }
+}
+
+void ImuFactor::Compute(const NavState& x_i, const NavState& x_j, Vector9d* r, Jacobian9* J_i,
+                        Jacobian9* J_j) const {
+  const Preintegration& pim = *pim_;
+  const double dt = pim.dt_total();
+  const Vector3d& g = pim.noise().gravity_W;
+  const Matrix3d R_i = x_i.R_WB();
+  const Matrix3d R_j = x_j.R_WB();
+  const Vector3d dbg = x_i.bg - pim.bg_bar();
+  const Vector3d phi_c = pim.J_R_bg() * dbg;
+  const Matrix3d Rc = pim.dR() * so3::Exp(phi_c);
+  const Matrix3d E = Rc.transpose() * R_i.transpose() * R_j;
+  const Vector3d r_R = so3::Log(Eigen::Quaterniond(E));
+  const Vector3d w_v = R_i.transpose() * (x_j.v_W - x_i.v_W - g * dt);
+  const Vector3d w_p =
+      R_i.transpose() * (x_j.p_W - x_i.p_W - x_i.v_W * dt - 0.5 * g * dt * dt);
+  r->segment<3>(0) = r_R;
+  r->segment<3>(3) = w_v - pim.CorrectedDeltaV(x_i.ba, x_i.bg);
+  r->segment<3>(6) = w_p - pim.CorrectedDeltaP(x_i.ba, x_i.bg);
+
+  if (!J_i && !J_j) return;
+  constexpr int kPhi = NavState::kPhi, kP = NavState::kP, kV = NavState::kV,
+                kBa = NavState::kBa, kBg = NavState::kBg;
+  const Matrix3d Jinv = so3::RightJacobianInverse(r_R);
+  const Matrix3d RiT = R_i.transpose();
+  if (J_i) {
+    Jacobian9& J = *J_i;
+    J.setZero();
+    // R_i Exp(d): E -> E Exp(-R_j^T R_i d).
+    J.block<3, 3>(0, kPhi) = -Jinv * R_j.transpose() * R_i;
+    // bg_i + d: Rc -> Rc Exp(Jr(phi_c) J_R_bg d), E -> E Exp(-E^T Jr(phi_c) J_R_bg d).
+    J.block<3, 3>(0, kBg) = -Jinv * E.transpose() * so3::RightJacobian(phi_c) * pim.J_R_bg();
+    // (R_i Exp(d))^T w = R_i^T w + [R_i^T w]x d.
+    J.block<3, 3>(3, kPhi) = Skew(w_v);
+    J.block<3, 3>(3, kV) = -RiT;
+    J.block<3, 3>(3, kBa) = -pim.J_v_ba();
+    J.block<3, 3>(3, kBg) = -pim.J_v_bg();
+    J.block<3, 3>(6, kPhi) = Skew(w_p);
+    J.block<3, 3>(6, kP) = -RiT;
+    J.block<3, 3>(6, kV) = -RiT * dt;
+    J.block<3, 3>(6, kBa) = -pim.J_p_ba();
+    J.block<3, 3>(6, kBg) = -pim.J_p_bg();
+  }
+  if (J_j) {
+    Jacobian9& J = *J_j;
+    J.setZero();
+    J.block<3, 3>(0, kPhi) = Jinv;  // R_j Exp(d): E -> E Exp(d)
+    J.block<3, 3>(3, kV) = RiT;
+    J.block<3, 3>(6, kP) = RiT;
+  }
+}
+
+Vector9d ImuFactor::UnwhitenedResidual(const NavState& x_i, const NavState& x_j) const {
+  Vector9d r;
+  Compute(x_i, x_j, &r, nullptr, nullptr);
+  return r;
+}
+
+bool ImuFactor::Evaluate(const NavState* const* states, double* residual,
+                         double* const* jacobians) const {
+  const Eigen::LLT<Matrix9d> llt(pim_->Covariance());
+  if (llt.info() != Eigen::Success) return false;
+  const auto L = llt.matrixL();
+
+  const bool want_i = jacobians && jacobians[0];
+  const bool want_j = jacobians && jacobians[1];
+  Vector9d r;
+  Jacobian9 J_i, J_j;
+  Compute(*states[0], *states[1], &r, want_i ? &J_i : nullptr, want_j ? &J_j : nullptr);
+
+  Eigen::Map<Vector9d> out(residual);
+  out = L.solve(r);
+  if (!out.allFinite()) return false;
+  if (want_i) {
+    Eigen::Map<Jacobian9> J(jacobians[0]);
+    J = L.solve(J_i);
+    if (!J.allFinite()) return false;
+  }
+  if (want_j) {
+    Eigen::Map<Jacobian9> J(jacobians[1]);
+    J = L.solve(J_j);
+    if (!J.allFinite()) return false;
+  }
+  return true;
+}
+
+BiasRandomWalkFactor::BiasRandomWalkFactor(double dt, double sigma_ba, double sigma_bg) {
+  if (!(dt > 0.0) || !(sigma_ba > 0.0) || !(sigma_bg > 0.0)) {
+    std::fprintf(stderr,
+                 "%s:%d: BiasRandomWalkFactor: dt (%g s), sigma_ba (%g), sigma_bg (%g) must be > 0\n",
+                 __FILE__, __LINE__, dt, sigma_ba, sigma_bg);
+    std::abort();
+  }
+  inv_sigma_a_ = 1.0 / (sigma_ba * std::sqrt(dt));
+  inv_sigma_g_ = 1.0 / (sigma_bg * std::sqrt(dt));
+}
+
+bool BiasRandomWalkFactor::Evaluate(const NavState* const* states, double* residual,
+                                    double* const* jacobians) const {
+  const NavState& x_i = *states[0];
+  const NavState& x_j = *states[1];
+  Eigen::Map<Eigen::Matrix<double, 6, 1>> r(residual);
+  r.head<3>() = (x_j.ba - x_i.ba) * inv_sigma_a_;
+  r.tail<3>() = (x_j.bg - x_i.bg) * inv_sigma_g_;
+  if (jacobians) {
+    for (int k = 0; k < 2; ++k) {
+      if (!jacobians[k]) continue;
+      const double sign = k == 0 ? -1.0 : 1.0;
+      Eigen::Map<Jacobian6> J(jacobians[k]);
+      J.setZero();
+      J.block<3, 3>(0, NavState::kBa).diagonal().setConstant(sign * inv_sigma_a_);
+      J.block<3, 3>(3, NavState::kBg).diagonal().setConstant(sign * inv_sigma_g_);
+    }
+  }
+  return r.allFinite();
+}
+
+}  // namespace kestrel::imu

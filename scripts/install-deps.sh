@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs Kestrel's build and test dependencies from Debian packages, only
+# those that are missing. Runs apt-get as root (directly, or through sudo).
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libceres-dev libyaml-cpp-dev
+  libboost-dev libboost-filesystem-dev
+  libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev binutils
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,48 @@
+include(GoogleTest)
+
+add_subdirectory(test_plugins)
+
+add_library(kestrel_test_support STATIC support/test_support.cpp)
+target_include_directories(kestrel_test_support PUBLIC support)
+
+# Paths the tests need, as compile definitions.
+set(KESTREL_TEST_DEFINITIONS
+  KESTREL_BIN="$<TARGET_FILE:kestrel_cli>"
+  KESTREL_SIM_BIN="$<TARGET_FILE:kestrel_figure8_sim>"
+  KESTREL_LIB="$<TARGET_FILE:kestrel>"
+  KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KESTREL_BUNDLED_PLUGIN_DIR="${KESTREL_PLUGIN_BUILD_DIR}"
+  KESTREL_TEST_PLUGIN_ROOT="${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+
+# kestrel_test(<name> <sources>... [LIBS <libs>...] [INCLUDES <dirs>...])
+function(kestrel_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS;INCLUDES" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE kestrel_internal kestrel_test_support GTest::gtest_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
+  target_compile_definitions(${name} PRIVATE ${KESTREL_TEST_DEFINITIONS})
+  add_dependencies(${name} kestrel_cli kestrel_figure8_sim test_plugins csv_source position_prior imu_preintegration)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+kestrel_test(engine_tests
+  engine/time_test.cpp
+  engine/config_test.cpp
+  engine/params_validation_test.cpp
+  engine/state_cost_test.cpp
+  engine/plugin_loading_test.cpp
+  engine/truth_metrics_test.cpp)
+
+# Plugin internals are tested by compiling the plugin's sources into the test.
+set(PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)
+kestrel_test(plugin_tests
+  plugins/position_prior_test.cpp
+  plugins/csv_source_test.cpp
+  ${PLUGIN_DIR}/position_prior/position_residual.cpp
+  INCLUDES ${PLUGIN_DIR})
+
+kestrel_test(e2e_tests
+  e2e/figure8_pipeline_test.cpp
+  e2e/config_errors_test.cpp
+  e2e/cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)

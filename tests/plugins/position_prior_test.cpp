@@ -1,0 +1,31 @@
+#include <gtest/gtest.h>
+
+#include "kestrel/so3.hpp"
+#include "kestrel/testing/jacobian_check.hpp"
+#include "position_prior/position_residual.hpp"
+
+namespace kestrel::position_prior {
+namespace {
+
+TEST(PositionResidual, ValueWithLeverArm) {
+  NavState x;
+  x.q_WB = Eigen::Quaterniond(so3::Exp(Eigen::Vector3d(0, 0, M_PI / 2)));
+  x.p_W = Eigen::Vector3d(1, 2, 3);
+  PositionResidual r(Eigen::Vector3d(1, 2.5, 3), Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.1, 0.5, 1.0));
+  const NavState* xs[] = {&x};
+  Eigen::Vector3d res;
+  ASSERT_TRUE(r.Evaluate(xs, res.data(), nullptr));
+  // Lever arm (0.5, 0, 0) rotated by 90 deg about z is (0, 0.5, 0): measured exactly.
+  EXPECT_LT(res.norm(), 1e-12);
+}
+
+TEST(PositionResidual, JacobiansMatchNumeric) {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    PositionResidual r(Eigen::Vector3d(1, -2, 0.5), Eigen::Vector3d(0.1, -0.3, 0.2), Eigen::Vector3d(0.01, 0.2, 0.2));
+    auto check = testing::CheckJacobians(r, {testing::RandomState(seed)});
+    EXPECT_TRUE(check.ok) << check.report;
+  }
+}
+
+}  // namespace
+}  // namespace kestrel::position_prior
