@@ -269,19 +269,19 @@ class FakeContext final : public FactorContext {
              const Measurement*) override {
     ADD_FAILURE() << "the motion model adds factors on explicit states";
   }
-  void AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateResidual> residual,
+  void AddOn(const std::vector<StateRef>& refs, std::unique_ptr<StateResidual> residual,
              const Measurement*) override {
-    added.push_back({states, std::move(residual)});
+    added.push_back({refs, std::move(residual)});
   }
   void Skip(const Measurement&, const std::string& reason) override { skipped.push_back(reason); }
   NavState Estimate(const StateRef& s) const override { return estimates.at(s.index); }
-  const std::vector<StateInfo>& States(int) const override { return states; }
+  const std::vector<StateInfo>& States(int) const override { return state_list; }
   int BodyId(const std::string&) const override { return 0; }
 
   std::vector<Added> added;
   std::vector<std::string> skipped;
   std::map<int, NavState> estimates;
-  std::vector<StateInfo> states;
+  std::vector<StateInfo> state_list;
 };
 
 Measurement ImuMeasurement(Time stamp, const Vector3d& a, const Vector3d& w) {

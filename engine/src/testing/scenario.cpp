@@ -36,10 +36,12 @@ SmoothScenario::SmoothScenario(Axis x, Axis y, Axis z, Axis roll, Axis pitch, Ax
 
 SmoothScenario SmoothScenario::Figure8() {
   // Lissajous 1:2 in the horizontal plane: x spans +-10 m, y +-5 m (a "20 m"
-  // figure-of-eight), period 50 s; horizontal speed 0.8..1.8 m/s plus small
-  // faster wiggles that excite the accelerometer. z = 2 m +- ~0.6 m.
-  Axis x{0.0, 10.0, 0.02, 0.0, 0.15, 0.20, 0.5};
-  Axis y{0.0, 5.0, 0.04, 0.0, 0.10, 0.25, 1.0};
+  // figure-of-eight), period 50 s, plus faster sideways weaving (0.2-0.25 Hz)
+  // that gives horizontal accelerations of about 1-1.5 m/s^2, as an agile
+  // quadcopter flies, so that yaw is observable. Speeds up to ~3 m/s.
+  // z = 2 m +- ~0.6 m.
+  Axis x{0.0, 10.0, 0.02, 0.0, 0.80, 0.20, 0.5};
+  Axis y{0.0, 5.0, 0.04, 0.0, 0.60, 0.25, 1.0};
   Axis z{2.0, 0.5, 0.03, 0.0, 0.10, 0.17, 0.7};
   // Roll and pitch within +-0.18 rad; yaw sweeps +-1.35 rad around 0.3 rad.
   Axis roll{0.0, 0.12, 0.11, 0.0, 0.06, 0.31, 0.4};
