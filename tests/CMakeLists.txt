@@ -2,8 +2,9 @@ include(GoogleTest)
 
 add_subdirectory(test_plugins)
 
-add_library(kestrel_test_support STATIC support/test_support.cpp)
+add_library(kestrel_test_support STATIC support/test_support.cpp support/small_solve.cpp)
 target_include_directories(kestrel_test_support PUBLIC support)
+target_link_libraries(kestrel_test_support PUBLIC kestrel_internal)
 
 # Paths the tests need, as compile definitions.
 set(KESTREL_TEST_DEFINITIONS
@@ -21,7 +22,8 @@ function(kestrel_test name)
   target_link_libraries(${name} PRIVATE kestrel_internal kestrel_test_support GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE ${KESTREL_TEST_DEFINITIONS})
-  add_dependencies(${name} kestrel_cli kestrel_figure8_sim test_plugins csv_source position_prior imu_preintegration)
+  add_dependencies(${name} kestrel_cli kestrel_figure8_sim test_plugins csv_source position_prior imu_preintegration
+    uwb_range altimeter hover velocity)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -38,7 +40,25 @@ set(PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)
 kestrel_test(plugin_tests
   plugins/position_prior_test.cpp
   plugins/csv_source_test.cpp
+  plugins/uwb_range_test.cpp
+  plugins/altimeter_test.cpp
+  plugins/hover_test.cpp
+  plugins/velocity_test.cpp
   ${PLUGIN_DIR}/position_prior/position_residual.cpp
+  ${PLUGIN_DIR}/uwb_range/range_residual.cpp
+  ${PLUGIN_DIR}/altimeter/altimeter_residual.cpp
+  ${PLUGIN_DIR}/hover/hover_residual.cpp
+  ${PLUGIN_DIR}/velocity/velocity_residual.cpp
+  INCLUDES ${PLUGIN_DIR})
+
+kestrel_test(imu_preintegration_tests
+  imu_preintegration/preintegration_test.cpp
+  imu_preintegration/imu_factor_test.cpp
+  imu_preintegration/covariance_monte_carlo_test.cpp
+  imu_preintegration/scenario_test.cpp
+  ${PLUGIN_DIR}/imu_preintegration/preintegration.cpp
+  ${PLUGIN_DIR}/imu_preintegration/imu_factor.cpp
+  ${PLUGIN_DIR}/imu_preintegration/imu_motion_model.cpp
   INCLUDES ${PLUGIN_DIR})
 
 kestrel_test(e2e_tests

@@ -52,6 +52,11 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path,
     if (found < 0) missing += (missing.empty() ? "" : ", ") + c;
     value_cols_.push_back(found);
   }
+  if (const MeasurementType* mt = FindMeasurementType(type_); mt && !mt->label_field.empty()) {
+    for (std::size_t i = 0; i < header_.size(); ++i)
+      if (header_[i] == mt->label_field) label_col_ = static_cast<int>(i);
+    if (label_col_ < 0) missing += (missing.empty() ? "" : ", ") + mt->label_field;
+  }
   if (!missing.empty()) {
     std::string have;
     for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
@@ -106,6 +111,7 @@ std::optional<Measurement> TopicReader::Next() {
     if (!std::isfinite(v)) Fail("column " + header_[value_cols_[k]] + ": value is " + s + " (NaN/Inf not allowed)");
     m.values[static_cast<Eigen::Index>(k)] = v;
   }
+  if (label_col_ >= 0) m.label = f[label_col_];
   ++rows_;
   return m;
 }

@@ -2,7 +2,9 @@
 //
 // The stamp is the column named t, time or stamp (seconds, decimal; parsed
 // exactly to nanoseconds) or t_ns, time_ns or stamp_ns (integer nanoseconds).
-// The value columns are the measurement type's field names (or `columns:`).
+// The value columns are the measurement type's field names (or `columns:`);
+// a text-valued type (mode) reads its label column (named after the type's
+// label field, e.g. `mode`) as text.
 // Other columns are ignored. Lines starting with '#' and blank lines are skipped.
 // Errors name the file and line: non-increasing stamps, NaN/Inf, short rows,
 // unparsable numbers, an empty file, missing columns.
@@ -35,6 +37,7 @@ class TopicReader {
   bool stamp_in_ns_ = false;
   int stamp_col_ = -1;
   std::vector<int> value_cols_;
+  int label_col_ = -1;  ///< text column (type mode), or -1
   std::vector<std::string> header_;
   std::optional<Time> last_stamp_;
   long rows_ = 0;

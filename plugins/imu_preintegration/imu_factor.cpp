@@ -16,6 +16,39 @@ using so3::Skew;
 using Jacobian9 = Eigen::Matrix<double, 9, 15, Eigen::RowMajor>;
 using Jacobian6 = Eigen::Matrix<double, 6, 15, Eigen::RowMajor>;
 
+/// Relative jitter added to the diagonal of a degenerate covariance (see
+/// ImuFactor in the header).
+constexpr double kJitter = 1e-6;
+/// A covariance is degenerate when some component's variance conditional on
+/// the ones before it is below this fraction of its marginal variance.
+constexpr double kDegenerate = 1e-9;
+
+/// Lower Cholesky factor L of `Sigma` (L L^T = Sigma), regularised when
+/// degenerate. Factorises the correlation matrix C = D^-1/2 Sigma D^-1/2
+/// (D = diag(Sigma)), whose pivots L_C(i,i)^2 are the conditional-to-marginal
+/// variance ratios independently of units, then L = D^1/2 L_C. False when
+/// Sigma has a non-positive or non-finite diagonal or cannot be factorised.
+bool Factorize(const Matrix9d& Sigma, Matrix9d* L) {
+  const Vector9d d = Sigma.diagonal();
+  if (!(d.minCoeff() > 0.0) || !Sigma.allFinite()) return false;
+  const Vector9d s = d.cwiseSqrt();
+  const Vector9d s_inv = s.cwiseInverse();
+  Matrix9d C = s_inv.asDiagonal() * Sigma * s_inv.asDiagonal();
+  Eigen::LLT<Matrix9d> llt(C);
+  bool ok = llt.info() == Eigen::Success;
+  for (int i = 0; i < 9 && ok; ++i) {
+    const double pivot = llt.matrixLLT()(i, i);
+    ok = pivot * pivot >= kDegenerate;
+  }
+  if (!ok) {
+    C.diagonal().array() += kJitter;
+    llt.compute(C);
+    if (llt.info() != Eigen::Success) return false;
+  }
+  *L = s.asDiagonal() * Matrix9d(llt.matrixL());
+  return L->allFinite();
+}
+
 }  // namespace
 
 ImuFactor::ImuFactor(std::shared_ptr<const Preintegration> pim) : pim_(std::move(pim)) {
@@ -38,15 +71,14 @@ void ImuFactor::Compute(const NavState& x_i, const NavState& x_j, Vector9d* r, J
   const Matrix3d E = Rc.transpose() * R_i.transpose() * R_j;
   const Vector3d r_R = so3::Log(Eigen::Quaterniond(E));
   const Vector3d w_v = R_i.transpose() * (x_j.v_W - x_i.v_W - g * dt);
-  const Vector3d w_p =
-      R_i.transpose() * (x_j.p_W - x_i.p_W - x_i.v_W * dt - 0.5 * g * dt * dt);
+  const Vector3d w_p = R_i.transpose() * (x_j.p_W - x_i.p_W - x_i.v_W * dt - 0.5 * g * dt * dt);
   r->segment<3>(0) = r_R;
   r->segment<3>(3) = w_v - pim.CorrectedDeltaV(x_i.ba, x_i.bg);
   r->segment<3>(6) = w_p - pim.CorrectedDeltaP(x_i.ba, x_i.bg);
 
   if (!J_i && !J_j) return;
-  constexpr int kPhi = NavState::kPhi, kP = NavState::kP, kV = NavState::kV,
-                kBa = NavState::kBa, kBg = NavState::kBg;
+  constexpr int kPhi = NavState::kPhi, kP = NavState::kP, kV = NavState::kV, kBa = NavState::kBa,
+                kBg = NavState::kBg;
   const Matrix3d Jinv = so3::RightJacobianInverse(r_R);
   const Matrix3d RiT = R_i.transpose();
   if (J_i) {
@@ -84,9 +116,9 @@ Vector9d ImuFactor::UnwhitenedResidual(const NavState& x_i, const NavState& x_j)
 
 bool ImuFactor::Evaluate(const NavState* const* states, double* residual,
                          double* const* jacobians) const {
-  const Eigen::LLT<Matrix9d> llt(pim_->Covariance());
-  if (llt.info() != Eigen::Success) return false;
-  const auto L = llt.matrixL();
+  Matrix9d L_dense;
+  if (!Factorize(pim_->Covariance(), &L_dense)) return false;
+  const auto L = L_dense.triangularView<Eigen::Lower>();
 
   const bool want_i = jacobians && jacobians[0];
   const bool want_j = jacobians && jacobians[1];
@@ -112,9 +144,10 @@ bool ImuFactor::Evaluate(const NavState* const* states, double* residual,
 
 BiasRandomWalkFactor::BiasRandomWalkFactor(double dt, double sigma_ba, double sigma_bg) {
   if (!(dt > 0.0) || !(sigma_ba > 0.0) || !(sigma_bg > 0.0)) {
-    std::fprintf(stderr,
-                 "%s:%d: BiasRandomWalkFactor: dt (%g s), sigma_ba (%g), sigma_bg (%g) must be > 0\n",
-                 __FILE__, __LINE__, dt, sigma_ba, sigma_bg);
+    std::fprintf(
+        stderr,
+        "%s:%d: BiasRandomWalkFactor: dt (%g s), sigma_ba (%g), sigma_bg (%g) must be > 0\n",
+        __FILE__, __LINE__, dt, sigma_ba, sigma_bg);
     std::abort();
   }
   inv_sigma_a_ = 1.0 / (sigma_ba * std::sqrt(dt));

@@ -23,6 +23,14 @@ namespace kestrel::imu {
 /// factor), so |r_w|^2 = r^T Sigma^-1 r. The residual does not depend on the
 /// biases of state j (the bias random walk is BiasRandomWalkFactor).
 ///
+/// Degenerate covariance: an interval integrated in a single piece (both
+/// states within one IMU sample period) has a singular Sigma, since MATH.md's
+/// discrete model draws one accelerometer noise for both dv and dp
+/// (dp = dt/2 * dv). When some component's variance conditional on the
+/// preceding ones is below 1e-9 of its marginal variance, the factor whitens
+/// with Sigma + 1e-6 * diag(Sigma) instead, i.e. it treats that combination as
+/// a very stiff but finite constraint.
+///
 /// Jacobians are 9 x 15 row-major per state, in NavState's tangent order
 /// (dphi, dp, dv, dba, dbg), R = R_bar Exp(dphi), p, v additive in W.
 ///

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <sstream>
 
@@ -65,8 +66,8 @@ ImuMotionModel::ImuMotionModel(ImuMotionOptions options) : options_(std::move(op
 }
 
 void ImuMotionModel::OnMeasurement(const Measurement& m) {
-  const std::string where = (m.origin.empty() ? std::string("<unknown origin>") : m.origin) +
-                            ": " + Describe(options_) + ": ";
+  const std::string where = (m.origin.empty() ? std::string("<unknown origin>") : m.origin) + ": " +
+                            Describe(options_) + ": ";
   if (m.type != "imu")
     throw DataError(where + "expected a measurement of type 'imu', got '" + m.type + "'");
   if (m.values.size() != 6)
@@ -96,8 +97,7 @@ void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorCo
     throw Error(Describe(options_) + ": OnNewState called with state times " +
                 FormatSeconds(a.stamp) + " s and " + FormatSeconds(b.stamp) +
                 " s, which do not increase");
-  const bool any_before_b =
-      !samples_.empty() && samples_.front().stamp < b.stamp;
+  const bool any_before_b = !samples_.empty() && samples_.front().stamp < b.stamp;
   if (!any_before_b)
     throw DataError(Describe(options_) + ": no IMU sample before " + FormatSeconds(b.stamp) +
                     " s, so the states at " + FormatSeconds(a.stamp) + " s and " +
@@ -138,9 +138,8 @@ bool ImuMotionModel::Relinearize(const FactorContext& ctx) {
     } catch (const std::exception&) {
       continue;  // the state is no longer in the graph; nothing to re-linearise
     }
-    const bool moved =
-        (x_a.ba - in.pim->ba_bar()).norm() > options_.relinearize_accel_bias ||
-        (x_a.bg - in.pim->bg_bar()).norm() > options_.relinearize_gyro_bias;
+    const bool moved = (x_a.ba - in.pim->ba_bar()).norm() > options_.relinearize_accel_bias ||
+                       (x_a.bg - in.pim->bg_bar()).norm() > options_.relinearize_gyro_bias;
     if (!moved) continue;
     Preintegration fresh(options_.noise, x_a.ba, x_a.bg);
     IntegrateSamples(samples_, in.t_a, in.t_b, &fresh, BeforeFirstSample::kHoldFirst);

@@ -8,10 +8,11 @@
 //       noise: { accel: 0.02, gyro: 0.002, accel_bias_rw: 1.0e-4, gyro_bias_rw: 1.0e-5 }
 //       gravity: [0, 0, -9.81]
 //       relinearize: { accel_bias: 0.1, gyro_bias: 0.01 }
+#include "kestrel/plugin.hpp"
+
 #include <memory>
 
 #include "imu_motion_model.hpp"
-#include "kestrel/plugin.hpp"
 
 namespace {
 
@@ -20,8 +21,7 @@ kestrel::PluginDescriptor Describe() {
   d.name = "imu_preintegration";
   d.version = "1.0.0";
   d.role = kestrel::PluginRole::kMotionModel;
-  d.summary =
-      "preintegrated IMU factors (Forster et al. 2017) and bias random walk between states";
+  d.summary = "preintegrated IMU factors (Forster et al. 2017) and bias random walk between states";
   d.accepted_types = {"imu"};
 
   kestrel::ParamSchema noise;
@@ -31,12 +31,14 @@ kestrel::PluginDescriptor Describe() {
   noise.Double("gyro", "rad/s/sqrt(Hz)", "gyroscope white-noise density sigma_g")
       .Default(0.002)
       .Min(0, false);
-  noise.Double("accel_bias_rw", "m/s^3/sqrt(Hz)",
-               "accelerometer bias random walk sigma_ba: ba_j - ba_i ~ N(0, sigma_ba^2 dt)")
+  noise
+      .Double("accel_bias_rw", "m/s^3/sqrt(Hz)",
+              "accelerometer bias random walk sigma_ba: ba_j - ba_i ~ N(0, sigma_ba^2 dt)")
       .Default(1e-4)
       .Min(0, false);
-  noise.Double("gyro_bias_rw", "rad/s^2/sqrt(Hz)",
-               "gyroscope bias random walk sigma_bg: bg_j - bg_i ~ N(0, sigma_bg^2 dt)")
+  noise
+      .Double("gyro_bias_rw", "rad/s^2/sqrt(Hz)",
+              "gyroscope bias random walk sigma_bg: bg_j - bg_i ~ N(0, sigma_bg^2 dt)")
       .Default(1e-5)
       .Min(0, false);
   d.schema.Struct("noise", noise, "continuous-time IMU noise densities");
@@ -45,14 +47,16 @@ kestrel::PluginDescriptor Describe() {
       .Default(std::vector<double>{0.0, 0.0, -9.81});
 
   kestrel::ParamSchema relin;
-  relin.Double("accel_bias", "m/s^2",
-               "re-preintegrate an interval when its start state's accelerometer bias "
-               "estimate moves further than this from the linearisation point")
+  relin
+      .Double("accel_bias", "m/s^2",
+              "re-preintegrate an interval when its start state's accelerometer bias "
+              "estimate moves further than this from the linearisation point")
       .Default(0.1)
       .Min(0, false);
-  relin.Double("gyro_bias", "rad/s",
-               "re-preintegrate an interval when its start state's gyroscope bias "
-               "estimate moves further than this from the linearisation point")
+  relin
+      .Double("gyro_bias", "rad/s",
+              "re-preintegrate an interval when its start state's gyroscope bias "
+              "estimate moves further than this from the linearisation point")
       .Default(0.01)
       .Min(0, false);
   d.schema.Struct("relinearize", relin,

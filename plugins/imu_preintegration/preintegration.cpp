@@ -69,7 +69,8 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
     Matrix9d N;  // T * A^T
     N.leftCols<3>() = T.leftCols<3>() * Ar.transpose();
     N.middleCols<3>(3) = T.leftCols<3>() * Mv.transpose() + T.middleCols<3>(3);
-    N.rightCols<3>() = T.leftCols<3>() * Mp.transpose() + dt * T.middleCols<3>(3) + T.rightCols<3>();
+    N.rightCols<3>() =
+        T.leftCols<3>() * Mp.transpose() + dt * T.middleCols<3>(3) + T.rightCols<3>();
     // B_g = [Jr dt; 0; 0], Qg = sigma_g^2/dt I  ->  sigma_g^2 dt Jr Jr^T.
     const double qg = noise_.gyro_noise_density * noise_.gyro_noise_density;
     N.topLeftCorner<3, 3>() += (qg * dt) * Jr * Jr.transpose();
@@ -124,13 +125,12 @@ bool Preintegration::Predict(const NavState& x_i, NavState* x_j, double* J_j_i) 
   out.p_W = x_i.p_W + x_i.v_W * dt + 0.5 * g * dt * dt + R_i * u_p;
   out.ba = x_i.ba;
   out.bg = x_i.bg;
-  if (!out.q_WB.coeffs().allFinite() || !out.p_W.allFinite() || !out.v_W.allFinite())
-    return false;
+  if (!out.q_WB.coeffs().allFinite() || !out.p_W.allFinite() || !out.v_W.allFinite()) return false;
   *x_j = out;
 
   if (J_j_i) {
-    constexpr int kPhi = NavState::kPhi, kP = NavState::kP, kV = NavState::kV,
-                  kBa = NavState::kBa, kBg = NavState::kBg;
+    constexpr int kPhi = NavState::kPhi, kP = NavState::kP, kV = NavState::kV, kBa = NavState::kBa,
+                  kBg = NavState::kBg;
     Eigen::Map<NavState::Jacobian> J(J_j_i);
     J.setZero();
     // R_j = R_i Rc: R_i Exp(d) Rc = R_i Rc Exp(Rc^T d); bias: Exp(phi_c + J d) ~

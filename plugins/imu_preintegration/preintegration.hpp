@@ -34,10 +34,10 @@ using Vector9d = Eigen::Matrix<double, 9, 1>;
 
 /// Continuous-time IMU noise model and gravity.
 struct ImuNoise {
-  double accel_noise_density = 0.02;  ///< sigma_a, m/s^2/sqrt(Hz)
-  double gyro_noise_density = 0.002;  ///< sigma_g, rad/s/sqrt(Hz)
-  double accel_bias_rw = 1e-4;        ///< sigma_ba, m/s^3/sqrt(Hz) (= m/s^2/sqrt(s))
-  double gyro_bias_rw = 1e-5;         ///< sigma_bg, rad/s^2/sqrt(Hz) (= rad/s/sqrt(s))
+  double accel_noise_density = 0.02;           ///< sigma_a, m/s^2/sqrt(Hz)
+  double gyro_noise_density = 0.002;           ///< sigma_g, rad/s/sqrt(Hz)
+  double accel_bias_rw = 1e-4;                 ///< sigma_ba, m/s^3/sqrt(Hz) (= m/s^2/sqrt(s))
+  double gyro_bias_rw = 1e-5;                  ///< sigma_bg, rad/s^2/sqrt(Hz) (= rad/s/sqrt(s))
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  ///< g_W, m/s^2, world frame
 
   /// False (with a message naming the field) when a density is not finite and
@@ -47,7 +47,7 @@ struct ImuNoise {
 
 /// One IMU sample: body-frame specific force and angular rate at `stamp`.
 struct ImuSample {
-  Time stamp = 0;                               ///< ns
+  Time stamp = 0;                                 ///< ns
   Eigen::Vector3d a_m = Eigen::Vector3d::Zero();  ///< m/s^2, body frame
   Eigen::Vector3d w_m = Eigen::Vector3d::Zero();  ///< rad/s, body frame
 };
@@ -132,8 +132,8 @@ class Preintegration {
 
 /// How IntegrateSamples treats an interval that starts before the first sample.
 enum class BeforeFirstSample {
-  kFail,        ///< no sample at or before t_a: nothing is integrated, returns false
-  kHoldFirst,   ///< the first sample is also held over [t_a, its stamp)
+  kFail,       ///< no sample at or before t_a: nothing is integrated, returns false
+  kHoldFirst,  ///< the first sample is also held over [t_a, its stamp)
 };
 
 /// Integrates `samples` (strictly increasing stamps) over [t_a, t_b] into `pim`

@@ -1,4 +1,5 @@
-// Plugin "position_prior": world-frame position measurements of a body.
+// Plugin "position_prior": position measurements of a body, in the world frame
+// (body: <name>) or relative to a second body (between: [a, b]).
 #include "kestrel/plugin.hpp"
 #include "position_residual.hpp"
 
@@ -7,35 +8,45 @@ namespace {
 class PositionPrior final : public kestrel::FactorPlugin {
  public:
   explicit PositionPrior(const kestrel::FactorSetup& s)
-      : body_(s.body_ids.at(0)),
+      : bodies_(s.body_ids),
         sigma_(s.params.Vector3("sigma")),
-        lever_arm_(s.params.Vector3("lever_arm")) {
-    if (s.body_ids.size() != 1)
-      s.params.Fail("sigma", "position_prior acts on one body (body: <name>), not between two");
+        lever_arm_(s.params.Vector3("lever_arm")),
+        in_b_frame_(s.params.String("frame") == "body_b") {
+    if (bodies_.size() == 1 && in_b_frame_)
+      s.params.Fail("frame", "frame: body_b needs between: [a, b]; with body: the measurement is in the world frame");
   }
 
   void OnMeasurement(const kestrel::Measurement& m, kestrel::FactorContext& ctx) override {
-    ctx.AddAt(m.stamp, {body_},
-              std::make_unique<kestrel::position_prior::PositionResidual>(m.values.head<3>(), lever_arm_, sigma_),
-              &m);
+    using kestrel::position_prior::PositionResidual;
+    const Eigen::Vector3d z = m.values.head<3>();
+    auto r = bodies_.size() == 2
+                 ? std::make_unique<PositionResidual>(PositionResidual::Relative(z, lever_arm_, sigma_, in_b_frame_))
+                 : std::make_unique<PositionResidual>(z, lever_arm_, sigma_);
+    ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
   }
 
  private:
-  int body_;
+  std::vector<int> bodies_;
   Eigen::Vector3d sigma_, lever_arm_;
+  bool in_b_frame_;
 };
 
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "position_prior";
-  d.version = "1.0.0";
+  d.version = "1.1.0";
   d.role = kestrel::PluginRole::kFactor;
-  d.summary = "world-frame position of a point on the body, per-axis sigmas (the study's LiDAR 'GPS factor')";
+  d.summary =
+      "position of a point on a body: in the world frame (body:; the study's LiDAR 'GPS factor'), or "
+      "relative to a second body (between: [a, b])";
   d.accepted_types = {"position", "pose"};
-  d.schema.Vector("sigma", 3, "m", "standard deviation per world axis (x, y, z), or one for all")
+  d.schema.Vector("sigma", 3, "m", "standard deviation per axis (x, y, z of the measurement frame), or one for all")
       .Broadcast()
       .Min(0, false);
-  d.schema.Vector("lever_arm", 3, "m", "measured point in the body frame").Default({0, 0, 0});
+  d.schema.Vector("lever_arm", 3, "m", "measured point in the (first) body's frame").Default({0, 0, 0});
+  d.schema.Enum("frame", {"world", "body_b"},
+                "relative mode: the measurement is a - b in the world frame, or in body b's frame")
+      .Default("world");
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<PositionPrior>(s); };
   return d;
 }

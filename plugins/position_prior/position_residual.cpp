@@ -6,20 +6,44 @@ namespace kestrel::position_prior {
 
 PositionResidual::PositionResidual(const Eigen::Vector3d& z_W, const Eigen::Vector3d& l_B,
                                    const Eigen::Vector3d& sigma)
-    : z_W_(z_W), l_B_(l_B), inv_sigma_(sigma.cwiseInverse()) {}
+    : z_(z_W), l_B_(l_B), inv_sigma_(sigma.cwiseInverse()) {}
 
-bool PositionResidual::Evaluate(const NavState* const* states, double* residual,
-                                double* const* jacobians) const {
-  const NavState& x = *states[0];
-  const Eigen::Matrix3d R = x.R_WB();
-  Eigen::Map<Eigen::Vector3d> r(residual);
-  r = inv_sigma_.asDiagonal() * (x.p_W + R * l_B_ - z_W_);
-  if (jacobians && jacobians[0]) {
-    Eigen::Map<Eigen::Matrix<double, 3, NavState::kTangentDim, Eigen::RowMajor>> J(jacobians[0]);
-    J.setZero();
+PositionResidual PositionResidual::Relative(const Eigen::Vector3d& z, const Eigen::Vector3d& l_B,
+                                            const Eigen::Vector3d& sigma, bool in_b_frame) {
+  PositionResidual r(z, l_B, sigma);
+  r.relative_ = true;
+  r.in_b_frame_ = in_b_frame;
+  return r;
+}
+
+bool PositionResidual::Evaluate(const NavState* const* x, double* residual, double* const* J) const {
+  using RowJ = Eigen::Matrix<double, 3, NavState::kTangentDim, Eigen::RowMajor>;
+  const Eigen::Matrix3d Ra = x[0]->R_WB();
+  const Eigen::Vector3d pa = x[0]->p_W + Ra * l_B_;
+  Eigen::Vector3d w = pa;
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  if (relative_) {
+    w = pa - x[1]->p_W;
+    if (in_b_frame_) F = x[1]->R_WB().transpose();
+  }
+  const Eigen::Vector3d e = F * w;
+  const auto S = inv_sigma_.asDiagonal();
+  Eigen::Map<Eigen::Vector3d> res(residual);
+    res = S * (e - z_);
+  if (!J) return true;
+  if (J[0]) {
+    Eigen::Map<RowJ> j(J[0]);
+    j.setZero();
     // d(R Exp(d) l)/dd = -R [l]x
-    J.block<3, 3>(0, NavState::kPhi) = -(inv_sigma_.asDiagonal() * (R * so3::Skew(l_B_)));
-    J.block<3, 3>(0, NavState::kP) = inv_sigma_.asDiagonal().toDenseMatrix();
+    j.block<3, 3>(0, NavState::kPhi) = -(S * (F * Ra * so3::Skew(l_B_)));
+    j.block<3, 3>(0, NavState::kP) = S * F;
+  }
+  if (relative_ && J[1]) {
+    Eigen::Map<RowJ> j(J[1]);
+    j.setZero();
+    // (R_b Exp(d))^T w = Exp(-d) R_b^T w ~ e + [e]x d
+    if (in_b_frame_) j.block<3, 3>(0, NavState::kPhi) = S * so3::Skew(e);
+    j.block<3, 3>(0, NavState::kP) = -(S * F);
   }
   return true;
 }

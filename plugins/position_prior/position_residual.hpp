@@ -1,6 +1,9 @@
-// Position prior (../MATH.md): r = (p_W + R_WB * l_B - z_W) / sigma, per axis.
-// The paper's LiDAR "GPS factor": the UGV's LiDAR detection of the UAV,
-// expressed in the world frame.
+// Position prior (../MATH.md).
+// Absolute (1 state):  r = (p_W + R_WB l_B - z_W) / sigma, per axis: the
+//   study's LiDAR "GPS factor", a world-frame position of the body.
+// Relative (2 states, bodies a and b): the point l_B of body a measured from
+//   body b's origin, in the world frame or in b's body frame:
+//   r = (F (p_a + R_a l_B - p_b) - z) / sigma, F = I or R_b^T.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,17 +14,21 @@ namespace kestrel::position_prior {
 
 class PositionResidual final : public StateResidual {
  public:
-  /// z_W: measured world position of the point at lever arm l_B (body frame)
-  /// of the body; sigma: per-axis standard deviation, m (all > 0).
+  /// Absolute: z_W measured world position of the point at lever arm l_B;
+  /// sigma per axis (m, all > 0).
   PositionResidual(const Eigen::Vector3d& z_W, const Eigen::Vector3d& l_B,
                    const Eigen::Vector3d& sigma);
+  /// Relative to a second body; in_b_frame: z is expressed in b's body frame.
+  static PositionResidual Relative(const Eigen::Vector3d& z, const Eigen::Vector3d& l_B,
+                                   const Eigen::Vector3d& sigma, bool in_b_frame);
   int Dimension() const override { return 3; }
-  int NumStates() const override { return 1; }
+  int NumStates() const override { return relative_ ? 2 : 1; }
   bool Evaluate(const NavState* const* states, double* residual,
                 double* const* jacobians) const override;
 
  private:
-  Eigen::Vector3d z_W_, l_B_, inv_sigma_;
+  Eigen::Vector3d z_, l_B_, inv_sigma_;
+  bool relative_ = false, in_b_frame_ = false;
 };
 
 }  // namespace kestrel::position_prior

@@ -12,9 +12,9 @@
 #include <random>
 #include <vector>
 
+#include "imu_preintegration/preintegration.hpp"
 #include "kestrel/so3.hpp"
 #include "kestrel/testing/scenario.hpp"
-#include "preintegration.hpp"
 
 namespace kestrel::imu {
 namespace {
@@ -107,8 +107,8 @@ TEST(CovarianceMonteCarlo, DiagonalWithinFivePercent) {
   int worst = 0;
   for (int i = 0; i < 9; ++i) {
     const double dev = std::abs(S(i, i) / P(i, i) - 1.0);
-    EXPECT_LT(dev, 0.05) << "component " << i << ": sample variance " << S(i, i)
-                         << ", propagated " << P(i, i);
+    EXPECT_LT(dev, 0.05) << "component " << i << ": sample variance " << S(i, i) << ", propagated "
+                         << P(i, i);
     if (dev > max_dev) {
       max_dev = dev;
       worst = i;

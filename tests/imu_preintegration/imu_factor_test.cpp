@@ -1,6 +1,6 @@
 // ImuFactor, BiasRandomWalkFactor, the predictor and ImuMotionModel; and the
 // Jacobian-check helpers they are tested with.
-#include "imu_factor.hpp"
+#include "imu_preintegration/imu_factor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,12 +10,12 @@
 #include <random>
 #include <vector>
 
-#include "imu_motion_model.hpp"
+#include "imu_preintegration/imu_motion_model.hpp"
+#include "imu_preintegration/preintegration.hpp"
 #include "kestrel/error.hpp"
 #include "kestrel/so3.hpp"
 #include "kestrel/testing/jacobian_check.hpp"
 #include "kestrel/testing/scenario.hpp"
-#include "preintegration.hpp"
 
 namespace kestrel::imu {
 namespace {
@@ -162,8 +162,7 @@ TEST(ImuFactor, ResidualIsSmallAtTheTruth) {
   ASSERT_TRUE(factor.Evaluate(states, rw.data(), nullptr));
   EXPECT_LT(rw.norm(), 0.5);
   // And the whitening is the inverse Cholesky factor: |r_w|^2 = r^T Sigma^-1 r.
-  EXPECT_NEAR(rw.squaredNorm(), r.dot(pim->Covariance().ldlt().solve(r)),
-              1e-9 * rw.squaredNorm());
+  EXPECT_NEAR(rw.squaredNorm(), r.dot(pim->Covariance().ldlt().solve(r)), 1e-9 * rw.squaredNorm());
 }
 
 TEST(ImuFactor, JacobiansAtRandomStates) {
@@ -208,6 +207,30 @@ TEST(ImuFactor, FailsWithoutIntegratedSamples) {
   const NavState* states[] = {&x, &x};
   Vector9d r;
   EXPECT_FALSE(factor.Evaluate(states, r.data(), nullptr));
+}
+
+// Both states within one IMU period: one piece, singular Sigma (dp = dt/2 dv
+// in the discrete model); the factor regularises instead of failing.
+TEST(ImuFactor, SinglePieceIntervalIsRegularised) {
+  for (double dt : {0.003, 0.0005}) {  // 333 Hz and 2 kHz IMUs
+    auto pim = std::make_shared<Preintegration>(Noise(), Vector3d::Zero(), Vector3d::Zero());
+    pim->Integrate(Vector3d(0.3, -0.2, 9.7), Vector3d(0.1, 0.2, -0.3), dt);
+    ImuFactor factor(pim);
+    const NavState x_i = RandomState(41);
+    NavState x_j;
+    ASSERT_TRUE(pim->Predict(x_i, &x_j, nullptr));
+    x_j = x_j.Plus(RandomTangent(41, 1e-4));
+    const NavState* states[] = {&x_i, &x_j};
+    Vector9d r;
+    ASSERT_TRUE(factor.Evaluate(states, r.data(), nullptr));
+    // Whitened with Sigma + 1e-6 diag(Sigma).
+    Matrix9d S = pim->Covariance();
+    S.diagonal() *= 1.0 + 1e-6;
+    const Vector9d u = factor.UnwhitenedResidual(x_i, x_j);
+    EXPECT_NEAR(r.squaredNorm(), u.dot(S.ldlt().solve(u)), 1e-6 * r.squaredNorm()) << dt;
+    const auto check = CheckJacobians(factor, {x_i, x_j});
+    EXPECT_TRUE(check.ok) << check.report;
+  }
 }
 
 TEST(ImuFactor, SeesInPlaceRepreintegration) {

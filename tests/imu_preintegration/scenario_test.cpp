@@ -1,10 +1,11 @@
 // kestrel::testing::SmoothScenario: analytic derivatives against numeric ones.
+#include "kestrel/testing/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "kestrel/so3.hpp"
-#include "kestrel/testing/scenario.hpp"
 
 namespace kestrel::testing {
 namespace {
@@ -31,8 +32,7 @@ void CheckDerivatives(const SmoothScenario& s) {
   for (double t = 0.0; t < 30.0; t += 0.37) {
     // Body rate: Log(R(t-h)^T R(t+h)) / (2h) = w_B(t) + O(h^2).
     const Eigen::Vector3d w_num =
-        so3::Log(Eigen::Matrix3d(s.Rotation(t - kH).transpose() * s.Rotation(t + kH))) /
-        (2.0 * kH);
+        so3::Log(Eigen::Matrix3d(s.Rotation(t - kH).transpose() * s.Rotation(t + kH))) / (2.0 * kH);
     EXPECT_LT((w_num - s.BodyRate(t)).norm(), kTol) << "t = " << t;
     const Eigen::Vector3d v_num = (s.Position(t + kH) - s.Position(t - kH)) / (2.0 * kH);
     EXPECT_LT((v_num - s.Velocity(t)).norm(), kTol) << "t = " << t;
@@ -49,8 +49,13 @@ TEST(SmoothScenario, RotationMatchesEulerAngles) {
   const SmoothScenario s = Busy();
   const double t = 1.7;
   const Eigen::Vector3d rpy = so3::RollPitchYaw(s.Rotation(t));
-  EXPECT_NEAR(rpy(0), 0.2 + 0.6 * std::sin(2 * M_PI * 0.3 * t) + 0.2 * std::sin(2 * M_PI * 0.8 * t + 1.0), 1e-12);
-  EXPECT_NEAR(rpy(1), 0.1 + 0.9 * std::sin(2 * M_PI * 0.2 * t + 0.4) + 0.2 * std::sin(2 * M_PI * 0.6 * t + 0.3), 1e-12);
+  EXPECT_NEAR(rpy(0),
+              0.2 + 0.6 * std::sin(2 * M_PI * 0.3 * t) + 0.2 * std::sin(2 * M_PI * 0.8 * t + 1.0),
+              1e-12);
+  EXPECT_NEAR(
+      rpy(1),
+      0.1 + 0.9 * std::sin(2 * M_PI * 0.2 * t + 0.4) + 0.2 * std::sin(2 * M_PI * 0.6 * t + 0.3),
+      1e-12);
 }
 
 TEST(SmoothScenario, LinearRateTerm) {
@@ -81,13 +86,15 @@ TEST(SmoothScenario, StateAndImu) {
 TEST(SmoothScenario, Figure8HasTheAdvertisedShape) {
   const SmoothScenario s = SmoothScenario::Figure8();
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-  double min_speed = 1e9, max_speed = 0, max_tilt = 0, yaw_lo = 1e9, yaw_hi = -1e9;
+  double mean_speed = 0, max_speed = 0, max_tilt = 0, yaw_lo = 1e9, yaw_hi = -1e9;
+  int n = 0;
   for (double t = 0; t < 100.0; t += 0.01) {
     const Eigen::Vector3d p = s.Position(t);
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
     const double speed = s.Velocity(t).norm();
-    min_speed = std::min(min_speed, speed);
+    mean_speed += speed;
+    ++n;
     max_speed = std::max(max_speed, speed);
     const Eigen::Vector3d rpy = so3::RollPitchYaw(s.Rotation(t));
     max_tilt = std::max({max_tilt, std::abs(rpy(0)), std::abs(rpy(1))});
@@ -102,8 +109,11 @@ TEST(SmoothScenario, Figure8HasTheAdvertisedShape) {
   EXPECT_LT(extent.z(), 1.6);
   EXPECT_GT(lo.z(), 1.0);
   EXPECT_LT(hi.z(), 3.0);
-  EXPECT_GT(min_speed, 0.5);
-  EXPECT_LT(max_speed, 2.2);
+  // Speeds: ~1.5 m/s on average, up to ~3 m/s with the sideways weaving.
+  mean_speed /= n;
+  EXPECT_GT(mean_speed, 1.0);
+  EXPECT_LT(mean_speed, 2.0);
+  EXPECT_LT(max_speed, 3.5);
   EXPECT_GT(max_tilt, 0.1);
   EXPECT_LT(max_tilt, 0.21);
   EXPECT_GT(yaw_hi - yaw_lo, 1.5);

@@ -30,10 +30,10 @@ class FactorPlugin {
   virtual void OnMeasurement(const Measurement& measurement, FactorContext& ctx) = 0;
 
   /// Called after a state of any body is created (optional).
-  virtual void OnNewState(const StateInfo& state, FactorContext& ctx) {}
+  virtual void OnNewState(const StateInfo& /*state*/, FactorContext& /*ctx*/) {}
 
   /// Called once after the last measurement (optional).
-  virtual void Finish(FactorContext& ctx) {}
+  virtual void Finish(FactorContext& /*ctx*/) {}
 };
 
 }  // namespace kestrel

@@ -21,6 +21,7 @@ struct Measurement {
   std::string type;         ///< a registered measurement type, e.g. "imu"
   Eigen::VectorXd values;   ///< the type's fields, in order
   std::optional<Eigen::MatrixXd> covariance;  ///< of `values`, when the source has it
+  std::string label;        ///< text-valued types only (type "mode": the mode string)
   std::string origin;       ///< where it came from, for messages: "imu.csv:42"
 };
 
@@ -30,10 +31,11 @@ struct Measurement {
 struct MeasurementType {
   std::string name;
   std::vector<std::string> fields;
-  std::string doc;  ///< units and frame
+  std::string doc;          ///< units and frame
+  std::string label_field;  ///< name of the text field ("" when the type has none)
 };
 
-/// Every type Kestrel defines (imu, position, pose, velocity, range, scalar, flag).
+/// Every type Kestrel defines (imu, position, pose, velocity, range, scalar, flag, mode).
 const std::vector<MeasurementType>& MeasurementTypes();
 
 /// nullptr when `name` is not a registered type.

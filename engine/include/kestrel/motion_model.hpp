@@ -51,7 +51,7 @@ class MotionModel {
   /// Called after a solve. Re-linearises what needs it at the new estimate and
   /// returns true when the problem should be solved again (e.g. IMU biases moved
   /// far from the preintegration point). Default: nothing to do.
-  virtual bool Relinearize(const FactorContext& ctx) { return false; }
+  virtual bool Relinearize(const FactorContext& /*ctx*/) { return false; }
 };
 
 }  // namespace kestrel

@@ -13,6 +13,7 @@ const std::vector<MeasurementType>& MeasurementTypes() {
       {"range", {"range"}, "distance (m)"},
       {"scalar", {"value"}, "one number; unit set by the consuming plugin"},
       {"flag", {"value"}, "boolean as 0 or 1"},
+      {"mode", {}, "a text label, e.g. an autopilot mode; in Measurement::label", "mode"},
   };
   return types;
 }

@@ -1,5 +1,6 @@
 #include "kestrel/so3.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace kestrel::so3 {

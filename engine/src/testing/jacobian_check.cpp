@@ -9,6 +9,7 @@
 #include "kestrel/testing/jacobian_check.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -133,8 +134,8 @@ JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<Na
   Eigen::VectorXd r_plain(m);
   const bool plain_ok = residual.Evaluate(ptrs.data(), r_plain.data(), nullptr);
 
-  os << "CheckJacobians (" << m << " residuals, " << n << " states, step " << step
-     << ", tolerance " << tolerance << ")\n";
+  os << "CheckJacobians (" << m << " residuals, " << n << " states, step " << step << ", tolerance "
+     << tolerance << ")\n";
   bool ok = true;
   const double r_scale = std::max(1.0, r0.cwiseAbs().maxCoeff());
   if (!plain_ok || !((r_plain - r0).cwiseAbs().maxCoeff() <= 1e-9 * r_scale)) {

@@ -23,9 +23,12 @@ double Evaluate(const SmoothScenario::Axis& a, double t, int derivative) {
   const double s1 = std::sin(w1 * t + a.ph1), c1 = std::cos(w1 * t + a.ph1);
   const double s2 = std::sin(w2 * t + a.ph2), c2 = std::cos(w2 * t + a.ph2);
   switch (derivative) {
-    case 0: return a.offset + a.rate * t + a.a1 * s1 + a.a2 * s2;
-    case 1: return a.rate + a.a1 * w1 * c1 + a.a2 * w2 * c2;
-    default: return -a.a1 * w1 * w1 * s1 - a.a2 * w2 * w2 * s2;
+    case 0:
+      return a.offset + a.rate * t + a.a1 * s1 + a.a2 * s2;
+    case 1:
+      return a.rate + a.a1 * w1 * c1 + a.a2 * w2 * c2;
+    default:
+      return -a.a1 * w1 * w1 * s1 - a.a2 * w2 * w2 * s2;
   }
 }
 

@@ -32,8 +32,8 @@ JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<Na
 JacobianCheck CheckPredictorJacobian(const StatePredictor& predictor, const NavState& x_a,
                                      double tolerance = 1e-6, double step = 1e-6);
 
-/// A random state with attitude, position, velocity and biases of typical
-/// magnitudes (seeded, deterministic).
+/// A random state (seeded, deterministic): rotation angles within +-1 rad,
+/// position within +-3 m, |v| 1-2 m/s, ba within +-0.1 m/s^2, bg within +-0.01 rad/s.
 NavState RandomState(unsigned seed);
 
 }  // namespace kestrel::testing

@@ -19,7 +19,9 @@ class SmoothScenario {
   };
   /// Position axes x, y, z (m) and angles roll, pitch, yaw (rad).
   SmoothScenario(Axis x, Axis y, Axis z, Axis roll, Axis pitch, Axis yaw);
-  /// A 3D figure-of-eight with moderate attitude changes, speeds ~1-2 m/s.
+  /// A 3D figure-of-eight (+-10 m by +-5 m, z 2 m +- 0.6 m) with sideways weaving:
+  /// speeds 0.1-3.1 m/s (mean ~1.45), horizontal accelerations ~1-1.5 m/s^2,
+  /// roll and pitch within +-0.18 rad, yaw sweeping +-1.35 rad.
   static SmoothScenario Figure8();
 
   Eigen::Vector3d Position(double t) const;

@@ -1,0 +1,1 @@
+kestrel_add_plugin(altimeter SOURCES altimeter_residual.cpp plugin.cpp)

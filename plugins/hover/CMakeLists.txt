@@ -1,0 +1,1 @@
+kestrel_add_plugin(hover SOURCES hover_residual.cpp plugin.cpp)

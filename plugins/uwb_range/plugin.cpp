@@ -1,0 +1,61 @@
+// Plugin "uwb_range": UWB ranges between two bodies (the UAV and the UGV),
+// or from a body to a fixed anchor.
+#include "kestrel/plugin.hpp"
+#include "range_residual.hpp"
+
+namespace {
+
+class UwbRange final : public kestrel::FactorPlugin {
+ public:
+  explicit UwbRange(const kestrel::FactorSetup& s)
+      : instance_(s.instance),
+        bodies_(s.body_ids),
+        sigma_(s.params.Double("sigma")),
+        l_a_(s.params.Vector3("antenna_a")),
+        l_b_(s.params.Vector3("antenna_b")),
+        has_anchor_(s.params.Has("anchor")) {
+    if (has_anchor_) anchor_ = s.params.Vector3("anchor");
+    if (has_anchor_ && bodies_.size() != 1)
+      s.params.Fail("anchor", "a fixed anchor goes with body: <name>, not between: [a, b]");
+    if (!has_anchor_ && bodies_.size() != 2)
+      s.params.Fail("sigma", "uwb_range needs between: [<body>, <body>], or body: <name> with anchor: [x, y, z]");
+  }
+
+  void OnMeasurement(const kestrel::Measurement& m, kestrel::FactorContext& ctx) override {
+    const double z = m.values[0];
+    if (z < 0)
+      throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': range " + std::to_string(z) +
+                               " m is negative");
+    auto r = has_anchor_ ? std::make_unique<kestrel::uwb_range::RangeResidual>(
+                               kestrel::uwb_range::RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_))
+                         : std::make_unique<kestrel::uwb_range::RangeResidual>(z, sigma_, l_a_, l_b_);
+    ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
+  }
+
+ private:
+  std::string instance_;
+  std::vector<int> bodies_;
+  double sigma_;
+  Eigen::Vector3d l_a_, l_b_, anchor_ = Eigen::Vector3d::Zero();
+  bool has_anchor_;
+};
+
+kestrel::PluginDescriptor Describe() {
+  kestrel::PluginDescriptor d;
+  d.name = "uwb_range";
+  d.version = "1.0.0";
+  d.role = kestrel::PluginRole::kFactor;
+  d.summary = "UWB range between the antennas of two bodies (between: [a, b]) or to a fixed anchor";
+  d.accepted_types = {"range"};
+  d.schema.Double("sigma", "m", "range standard deviation").Min(0, false);
+  d.schema.Vector("antenna_a", 3, "m", "antenna position in the frame of the first body").Default({0, 0, 0});
+  d.schema.Vector("antenna_b", 3, "m", "antenna position in the frame of the second body").Default({0, 0, 0});
+  d.schema.Vector("anchor", 3, "m", "fixed anchor position in the world frame (with body: instead of between:)")
+      .Optional();
+  d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<UwbRange>(s); };
+  return d;
+}
+
+}  // namespace
+
+KESTREL_PLUGIN(Describe)

@@ -1,0 +1,30 @@
+// UWB range (../MATH.md): r = (|p_a + R_a l_a - p_b - R_b l_b| - z) / sigma.
+// Between two bodies (2 states), or from body a to a fixed anchor p_b (1 state).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "kestrel/state_residual.hpp"
+
+namespace kestrel::uwb_range {
+
+class RangeResidual final : public StateResidual {
+ public:
+  /// Between bodies: antenna l_a on body a, l_b on body b (body frames, m).
+  RangeResidual(double z, double sigma, const Eigen::Vector3d& l_a, const Eigen::Vector3d& l_b);
+  /// To a fixed anchor at p_anchor (world, m).
+  static RangeResidual ToAnchor(double z, double sigma, const Eigen::Vector3d& l_a,
+                                const Eigen::Vector3d& p_anchor);
+  int Dimension() const override { return 1; }
+  int NumStates() const override { return anchor_ ? 1 : 2; }
+  bool Evaluate(const NavState* const* states, double* residual,
+                double* const* jacobians) const override;
+
+ private:
+  double z_, inv_sigma_;
+  Eigen::Vector3d l_a_, l_b_;
+  bool anchor_ = false;
+  Eigen::Vector3d p_anchor_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace kestrel::uwb_range

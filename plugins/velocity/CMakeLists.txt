@@ -1,0 +1,1 @@
+kestrel_add_plugin(velocity SOURCES velocity_residual.cpp plugin.cpp)

@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include "kestrel/so3.hpp"
+#include "kestrel/testing/jacobian_check.hpp"
+#include "small_solve.hpp"
+#include "uwb_range/range_residual.hpp"
+
+namespace kestrel::uwb_range {
+namespace {
+
+TEST(RangeResidual, ValueWithAntennas) {
+  NavState a, b;
+  a.p_W = Eigen::Vector3d(0, 0, 2);
+  b.p_W = Eigen::Vector3d(3, 0, 0);
+  b.q_WB = Eigen::Quaterniond(so3::Exp(Eigen::Vector3d(0, 0, M_PI)));
+  // Antenna of b 1 m ahead of it in its frame: rotated by 180 deg -> (2, 0, 0).
+  RangeResidual r(std::sqrt(4.0 + 4.0), 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  const NavState* xs[] = {&a, &b};
+  double res;
+  ASSERT_TRUE(r.Evaluate(xs, &res, nullptr));
+  EXPECT_NEAR(res, 0.0, 1e-12);
+}
+
+TEST(RangeResidual, JacobiansMatchNumericBetweenBodiesAndToAnAnchor) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    RangeResidual between(4.0, 0.1, Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.3, 0.1, 0.4));
+    auto c = testing::CheckJacobians(between, {testing::RandomState(seed), testing::RandomState(seed + 100)});
+    EXPECT_TRUE(c.ok) << c.report;
+    RangeResidual anchor = RangeResidual::ToAnchor(5.0, 0.2, Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(5, -4, 3));
+    auto d = testing::CheckJacobians(anchor, {testing::RandomState(seed)});
+    EXPECT_TRUE(d.ok) << d.report;
+  }
+}
+
+TEST(RangeResidual, RangesToFourAnchorsAloneRecoverThePosition) {
+  const Eigen::Vector3d truth(1.5, -2.0, 1.2);
+  const Eigen::Vector3d anchors[] = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {5, 5, 4}};
+  std::vector<test::SmallFactor> f;
+  for (const auto& a : anchors)
+    f.push_back({{0}, std::make_shared<RangeResidual>(RangeResidual::ToAnchor((truth - a).norm(), 0.1,
+                                                                               Eigen::Vector3d::Zero(), a))});
+  NavState x0;
+  x0.p_W = Eigen::Vector3d(4, 1, 3);
+  auto x = test::SolveSmall({x0}, f);
+  EXPECT_LT((x[0].p_W - truth).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace kestrel::uwb_range
