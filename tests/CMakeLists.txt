@@ -65,4 +65,6 @@ kestrel_test(e2e_tests
   e2e/figure8_pipeline_test.cpp
   e2e/config_errors_test.cpp
   e2e/cli_test.cpp
+  e2e/association_test.cpp
+  e2e/study_factor_errors_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -2,7 +2,8 @@
 // figure-of-eight flight (kestrel::testing::SmoothScenario::Figure8) with
 //   imu.csv       200 Hz specific force + angular rate with white noise, constant
 //                 bias offsets and a bias random walk (MEMS-class values below)
-//   position.csv  10 Hz world positions with 0.1 m white noise
+//   position.csv  10 Hz world positions with 0.1 m white noise (optionally taken
+//                 --position-offset seconds after the state times)
 //   truth.csv     100 Hz true poses (t x y z qx qy qz qw)
 //   truth_bias.csv the true biases at the IMU rate
 // Each IMU sample stamped t_k holds the value at the middle of [t_k, t_k+dt),
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   double duration = 60.0, imu_hz = 200.0, pos_hz = 10.0, truth_hz = 100.0, pos_sigma = 0.1;
   double accel_nd = 0.02, gyro_nd = 0.002, accel_rw = 1e-4, gyro_rw = 1e-5;
+  double position_offset = 0.0, bias_scale = 1.0;
+  std::string shape = "figure8";
   app.add_option("-o,--output", out, "output folder");
   app.add_option("--seed", seed, "random seed");
   app.add_option("--duration", duration, "seconds")->check(CLI::PositiveNumber);
@@ -35,10 +38,20 @@ int main(int argc, char** argv) {
   app.add_option("--gyro-noise", gyro_nd, "rad/s/sqrt(Hz)");
   app.add_option("--accel-bias-rw", accel_rw, "m/s^3/sqrt(Hz)");
   app.add_option("--gyro-bias-rw", gyro_rw, "rad/s^2/sqrt(Hz)");
+  app.add_option("--position-offset", position_offset,
+                 "s: position fixes are taken this long after each multiple of the period")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--bias-scale", bias_scale, "scales the IMU bias offsets (0: no bias)");
+  app.add_option("--shape", shape, "figure8, or line: 2 m/s along x with a constant attitude")
+      ->check(CLI::IsMember({"figure8", "line"}));
   CLI11_PARSE(app, argc, argv);
 
   std::filesystem::create_directories(out);
-  const auto scenario = kestrel::testing::SmoothScenario::Figure8();
+  using Axis = kestrel::testing::SmoothScenario::Axis;
+  const auto scenario = shape == "line"
+                            ? kestrel::testing::SmoothScenario(Axis{0, 0, 0, 0, 0, 0, 0, 2.0}, Axis{1.0}, Axis{2.0},
+                                                               Axis{0.02}, Axis{-0.03}, Axis{0.4})
+                            : kestrel::testing::SmoothScenario::Figure8();
   const Eigen::Vector3d g(0, 0, -9.81);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -56,7 +69,8 @@ int main(int argc, char** argv) {
   truth << "t,x,y,z,qx,qy,qz,qw\n";
   bias << "t,bax,bay,baz,bgx,bgy,bgz\n";
   char line[512];
-  Eigen::Vector3d ba(0.05, -0.04, 0.08), bg(0.003, -0.002, 0.004);
+  Eigen::Vector3d ba = bias_scale * Eigen::Vector3d(0.05, -0.04, 0.08);
+  Eigen::Vector3d bg = bias_scale * Eigen::Vector3d(0.003, -0.002, 0.004);
   const double dt = 1.0 / imu_hz;
   const long n_imu = static_cast<long>(std::floor(duration * imu_hz)) + 1;
   for (long k = 0; k < n_imu; ++k) {
@@ -74,8 +88,8 @@ int main(int argc, char** argv) {
     ba += noise3(accel_rw * std::sqrt(dt));
     bg += noise3(gyro_rw * std::sqrt(dt));
   }
-  for (long k = 0; k * (1.0 / pos_hz) <= duration + 1e-9; ++k) {
-    const double t = k / pos_hz;
+  for (long k = 0; k * (1.0 / pos_hz) + position_offset <= duration + 1e-9; ++k) {
+    const double t = k / pos_hz + position_offset;
     Eigen::Vector3d p = scenario.Position(t) + noise3(pos_sigma);
     std::snprintf(line, sizeof line, "%s,%.6f,%.6f,%.6f\n",
                   kestrel::FormatSeconds(kestrel::FromSeconds(t0 + t)).c_str(), p.x(), p.y(), p.z());
