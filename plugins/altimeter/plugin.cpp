@@ -41,6 +41,16 @@ kestrel::PluginDescriptor Describe() {
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "height above a flat reference level (elevation), or a downward range finder (height / cos tilt)";
   d.accepted_types = {"range", "scalar"};
+  d.description = R"(Height of the sensor above a flat reference level,
+`h = up . (p + R * lever_arm) - reference_height`.
+
+- `mode: elevation`: `r = (h - z) / sigma` (barometric or other elevation sensors).
+- `mode: range_finder`: a beam along `beam_axis` (body frame, down when level) meets the
+  floor at range `h / c`, `c = -up . (R * beam_axis)` the cosine of its tilt:
+  `r = (h / c - z) / sigma`. Below a cosine of 0.2 (tilt > 78 deg) c is held at 0.2.
+
+`up` is the world's up direction: `[0, 0, 1]` in ENU (the default), `[0, 0, -1]` in NED.
+A negative range-finder reading is a data error.)";
   d.schema.Double("sigma", "m", "standard deviation of the measured height or range").Min(0, false);
   d.schema.Enum("mode", {"elevation", "range_finder"}, "what the sensor measures").Default("elevation");
   d.schema.Vector("up", 3, "", "the world's up direction: [0, 0, 1] for ENU, [0, 0, -1] for NED").Default({0, 0, 1});

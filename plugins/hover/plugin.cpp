@@ -52,6 +52,18 @@ kestrel::PluginDescriptor Describe() {
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "zero-velocity factor ||v||^2/sigma^2 at every state inside a reported hover interval";
   d.accepted_types = {"flag", "mode"};
+  d.description = R"(The study's hover constraint: a unary factor `r = v_W / sigma` (cost
+`sum_k v_k^2 / sigma_k^2`, i.e. `||v||^2 / sigma_h^2` for an isotropic sigma) on every state of
+the body that lies inside a hover interval reported by the autopilot.
+
+The topic is the autopilot's hover report, a piecewise-constant signal: each sample holds
+until the next. Type `flag`: 1 = hover, 0 = not (anything else is a data error). Type `mode`:
+hover when the mode string equals `hover_value`. A state at time t is constrained when the
+report says hover at t, has said so for at least `settle` seconds, and its last sample is at
+most `max_age` old (a silent stream stops constraining).
+
+Hover is not zero velocity: position-hold jitter is real motion, so `sigma` trades the
+constraint's strength against realism (the study tests 0.01, 0.05 and 0.1 m/s).)";
   d.schema.Vector("sigma", 3, "m/s", "hover velocity standard deviation per world axis, or one for all")
       .Broadcast()
       .Min(0, false);

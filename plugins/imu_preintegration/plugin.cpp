@@ -22,6 +22,25 @@ kestrel::PluginDescriptor Describe() {
   d.version = "1.0.0";
   d.role = kestrel::PluginRole::kMotionModel;
   d.summary = "preintegrated IMU factors (Forster et al. 2017) and bias random walk between states";
+  d.description = R"(The body's motion model. Between consecutive states i and j it adds
+
+- an IMU preintegration factor (Forster, Carlone, Dellaert, Scaramuzza, "On-Manifold
+  Preintegration for Real-Time Visual-Inertial Odometry", T-RO 2017): residual
+  `[r_R, r_v, r_p]` of ../MATH.md, whitened by the preintegrated covariance propagated from
+  `noise.accel` and `noise.gyro`, with first-order bias correction;
+- a bias random-walk factor `(b_j - b_i) / (sigma_b * sqrt(dt_ij))`.
+
+Measurements are type `imu`: specific force (m/s^2) and angular rate (rad/s) in the body
+frame. Each sample is held from its stamp to the next (zero-order hold); samples that
+straddle a state or measurement time are split. The same preintegration predicts the state
+at any measurement's own time (exact-time association), with its Jacobian.
+
+After a solve, intervals whose bias estimate moved more than `relinearize.accel_bias` or
+`relinearize.gyro_bias` from the preintegration point are re-preintegrated and the problem
+is solved again (`estimator.relinearize_rounds`).
+
+Noise densities are continuous-time: a sample of period dt has covariance `sigma^2 / dt`.
+Bias random walks are per sqrt(s).)";
   d.accepted_types = {"imu"};
 
   kestrel::ParamSchema noise;

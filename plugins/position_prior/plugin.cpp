@@ -40,6 +40,17 @@ kestrel::PluginDescriptor Describe() {
       "position of a point on a body: in the world frame (body:; the study's LiDAR 'GPS factor'), or "
       "relative to a second body (between: [a, b])";
   d.accepted_types = {"position", "pose"};
+  d.description = R"(Residual, whitened by the per-axis `sigma`:
+
+- `body: a` (absolute): `r = (p_a + R_a * lever_arm - z) / sigma`, with `z` the measured
+  world-frame position. This is the study's LiDAR "GPS factor": the UGV's LiDAR detection
+  of the UAV, already expressed in the world frame.
+- `between: [a, b]` (relative): `r = (F * (p_a + R_a * lever_arm - p_b) - z) / sigma`,
+  with `F = I` (`frame: world`) or `F = R_b^T` (`frame: body_b`, the measurement is in
+  b's body frame). For a `kind: position` body b, R_b is the identity.
+
+Measurements of type `pose` use their position part. Each measurement is applied at its
+own stamp (exact association) unless the instance sets `association: nearest`.)";
   d.schema.Vector("sigma", 3, "m", "standard deviation per axis (x, y, z of the measurement frame), or one for all")
       .Broadcast()
       .Min(0, false);

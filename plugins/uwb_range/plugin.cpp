@@ -47,6 +47,16 @@ kestrel::PluginDescriptor Describe() {
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "UWB range between the antennas of two bodies (between: [a, b]) or to a fixed anchor";
   d.accepted_types = {"range"};
+  d.description = R"(Residual: `r = (|p_a + R_a * antenna_a - p_b - R_b * antenna_b| - z) / sigma`.
+
+- `between: [uav, ugv]`: ranges between two bodies. In the study the UGV is a body of
+  `kind: position` whose states follow the UAV's (`states: {follow: uav}`), with its own
+  position priors from its odometry (a `position_prior` instance on the UGV).
+- `body: uav` with `anchor: [x, y, z]`: ranges to one fixed, known anchor (world frame);
+  use one instance (and topic) per anchor.
+
+A negative range is a data error (the run stops, naming the file and line).
+Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.)";
   d.schema.Double("sigma", "m", "range standard deviation").Min(0, false);
   d.schema.Vector("antenna_a", 3, "m", "antenna position in the frame of the first body").Default({0, 0, 0});
   d.schema.Vector("antenna_b", 3, "m", "antenna position in the frame of the second body").Default({0, 0, 0});

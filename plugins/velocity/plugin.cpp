@@ -28,6 +28,12 @@ kestrel::PluginDescriptor Describe() {
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "velocity prior (e.g. visual odometry) in the body or world frame, per-axis sigmas";
   d.accepted_types = {"velocity"};
+  d.description = R"(Velocity prior, e.g. from visual odometry, per-axis `sigma`:
+
+- `frame: body`: `r = (R^T * v_W - z) / sigma`, the velocity in the body (IMU) frame.
+- `frame: world`: `r = (v_W - z) / sigma`.
+
+Applied at the measurement's own time.)";
   d.schema.Vector("sigma", 3, "m/s", "standard deviation per axis of `frame`, or one for all").Broadcast().Min(0, false);
   d.schema.Enum("frame", {"body", "world"}, "frame the measured velocity is expressed in").Default("body");
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<Velocity>(s); };

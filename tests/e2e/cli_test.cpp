@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "test_support.hpp"
 
 namespace kestrel {
@@ -44,6 +46,29 @@ TEST(Cli, UsageErrorsExitNonZero) {
   EXPECT_NE(test::RunCommand(std::string(KESTREL_BIN) + " run").exit_code, 0);
   auto v = test::RunCommand(std::string(KESTREL_BIN) + " --version");
   EXPECT_EQ(v.exit_code, 0);
+}
+
+}  // namespace
+}  // namespace kestrel
+
+namespace kestrel {
+namespace {
+
+// docs/plugins/*.md are generated from the descriptors; this keeps them true.
+TEST(Cli, PluginDocsAreUpToDate) {
+  test::TempDir dir;
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " plugins --markdown " + dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+    const std::string name = e.path().filename().string();
+    const std::string committed = std::string(KESTREL_SOURCE_DIR) + "/docs/plugins/" + name;
+    ASSERT_TRUE(std::filesystem::exists(committed)) << committed << " is missing: run kestrel plugins --markdown docs/plugins";
+    EXPECT_EQ(test::ReadText(e.path().string()), test::ReadText(committed))
+        << committed << " is out of date: run kestrel plugins --markdown docs/plugins";
+    ++files;
+  }
+  EXPECT_GE(files, 7);
 }
 
 }  // namespace

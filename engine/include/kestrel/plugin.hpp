@@ -64,6 +64,9 @@ struct PluginDescriptor {
   std::string version;  ///< the plugin's own version, e.g. "1.0.0"
   PluginRole role = PluginRole::kFactor;
   std::string summary;  ///< one line
+  /// Longer Markdown: the model (residual), frames, units, usage. Printed by
+  /// `kestrel plugins --describe` and in docs/plugins/<name>.md.
+  std::string description;
   ParamSchema schema;   ///< every parameter the plugin takes
   std::vector<std::string> accepted_types;  ///< measurement types it consumes (factor, motion)
   /// Set the one factory that matches the role.

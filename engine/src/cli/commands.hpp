@@ -17,5 +17,7 @@ struct RunOptions {
 int Run(const RunOptions& options);
 int Validate(const RunOptions& options);
 int ListPlugins(const std::string& pipeline, const std::string& describe);
+/// Writes docs/plugins/<name>.md for every bundled plugin.
+int WritePluginMarkdown(const std::string& dir);
 
 }  // namespace kestrel::cli

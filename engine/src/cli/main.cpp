@@ -35,11 +35,14 @@ int main(int argc, char** argv) {
   auto* plug_cmd = app.add_subcommand("plugins", "list every plugin found, with its parameters");
   plug_cmd->add_option("--pipeline", plugins_pipeline, "also search this pipeline's plugin_paths");
   plug_cmd->add_option("--describe", describe, "print one plugin's parameters");
+  std::string markdown_dir;
+  plug_cmd->add_option("--markdown", markdown_dir, "write <dir>/<plugin>.md for every bundled plugin");
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
+    if (*plug_cmd && !markdown_dir.empty()) return kestrel::cli::WritePluginMarkdown(markdown_dir);
     if (*plug_cmd) return kestrel::cli::ListPlugins(plugins_pipeline, describe);
   } catch (const kestrel::ConfigError& e) {
     std::cerr << e.what() << "\n"

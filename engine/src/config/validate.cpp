@@ -7,6 +7,12 @@
 
 namespace kestrel::config {
 
+std::string ShortNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::string Child(const std::string& key_path, const std::string& key) {
   return key_path.empty() ? key : key_path + "." + key;
 }

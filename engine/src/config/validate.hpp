@@ -30,6 +30,9 @@ bool ParseBool(const Node& n, bool* out);
 bool ParseInt(const Node& n, std::int64_t* out);
 bool ParseDouble(const Node& n, double* out);  ///< finite numbers only
 
+/// A number as the shortest text that reads back the same ("0.1", "1e-05").
+std::string ShortNumber(double v);
+
 /// key_path + "." + key (or key alone at the root).
 std::string Child(const std::string& key_path, const std::string& key);
 

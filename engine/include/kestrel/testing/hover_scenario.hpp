@@ -1,0 +1,116 @@
+// A UAV following a ground robot (UGV) with hover segments, with exact analytic
+// truth, for end-to-end tests of the study's factors (PAPER.md).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "kestrel/nav_state.hpp"
+#include "kestrel/testing/scenario.hpp"
+
+namespace kestrel::testing {
+
+/// The study's setting, synthesised (times in seconds from the start, t >= 0):
+///
+/// - UGV: a planar figure-of-eight (Lissajous 1:2) on the floor (z = 0),
+///     g(u) = (A sin(w u), B sin(2 w u), 0),  w = 2 pi / period,
+///   driven at p_ugv(t) = g(t). Defaults A = 6 m, B = 3 m, period 60 s give a
+///   12 m x 6 m eight at 0.42-0.89 m/s (mean ~0.64 m/s). Its attitude is a yaw
+///   along its velocity (roll = pitch = 0); the speed never reaches zero, so the
+///   yaw is smooth.
+///
+/// - UAV: follows the UGV's path `altitude` (2 m) above it, through a smooth
+///   monotone time warp s(t):
+///     p_uav(t) = g(s(t)) + (0, 0, altitude) + j(t),
+///     s'(t) = 1 - sum_k B_k(t),  s(0) = 0,
+///   where B_k is a C2 plateau bump: 0 before start_k - ramp, a quintic
+///   smoothstep 6x^5 - 15x^4 + 10x^3 up to 1 at start_k, 1 on the hover window
+///   [start_k, end_k], the mirrored ramp down to 0 at end_k + ramp. s(t) is the
+///   exact integral (the smoothstep's antiderivative x^6 - 3x^5 + 2.5x^4), so
+///   each window k delays the UAV on the path by (end_k - start_k) + ramp: it
+///   holds its position while the UGV drives on, then follows it with that lag.
+///   j(t) is a position-hold jitter (sums of sinusoids, a few cm at 0.3-0.7 Hz,
+///   present throughout): hover velocity is small (RMS ~0.04 m/s) but not zero.
+///   v = g'(s) s' + j',  a = g''(s) s'^2 + g'(s) s'' + j''  (analytic).
+///   Attitude: R_WB = Rz(yaw) Ry(pitch) Rx(roll) with smooth small roll and pitch
+///   (within +-0.1 rad) and a slowly varying yaw, from a SmoothScenario's angle
+///   axes (its position axes are unused); body rates are analytic.
+///
+/// Hover windows must have end > start and their ramps must not overlap
+/// (end_k + ramp <= start_{k+1} - ramp); otherwise the constructor throws
+/// std::invalid_argument. A ramp may begin before t = 0 (s(0) = 0 regardless).
+class HoverScenario {
+ public:
+  struct Window {
+    double start = 0, end = 0;  ///< the plateau, s'(t) == 0 for start <= t <= end
+  };
+  /// One sinusoid per entry: amplitude (m) * sin(2 pi f t + phase).
+  struct Jitter {
+    double amplitude = 0, f = 0, phase = 0;
+  };
+  struct Config {
+    double duration = 150.0;  ///< s; informational (Duration()), truth is defined for all t
+    // UGV figure-of-eight.
+    double ugv_a = 6.0, ugv_b = 3.0, ugv_period = 60.0;
+    // UAV.
+    double altitude = 2.0;  ///< m above the UGV's path
+    double ramp = 1.5;      ///< s, length of each smoothstep ramp of the time warp
+    std::vector<Window> hover = DefaultHoverWindows();
+    std::vector<Jitter> jitter_x = DefaultJitterX(), jitter_y = DefaultJitterY(),
+                        jitter_z = DefaultJitterZ();  ///< world x, y, z
+    double jitter_scale = 1.0;  ///< multiplies every jitter amplitude (0: no jitter)
+    /// Attitude: Euler angles as SmoothScenario axes (rad, f in Hz).
+    SmoothScenario::Axis roll = DefaultRoll(), pitch = DefaultPitch(), yaw = DefaultYaw();
+  };
+  /// 4 windows of 6-8 s in 150 s: [22,29], [58,64], [95,103], [128,135].
+  static std::vector<Window> DefaultHoverWindows();
+  static std::vector<Jitter> DefaultJitterX();
+  static std::vector<Jitter> DefaultJitterY();
+  static std::vector<Jitter> DefaultJitterZ();
+  static SmoothScenario::Axis DefaultRoll();   ///< +-0.1 rad
+  static SmoothScenario::Axis DefaultPitch();  ///< +-0.1 rad
+  static SmoothScenario::Axis DefaultYaw();    ///< 0.3 +- ~0.9 rad, slow
+
+  HoverScenario();
+  explicit HoverScenario(Config config);
+
+  const Config& config() const { return config_; }
+  const std::vector<Window>& HoverWindows() const { return config_.hover; }
+  double Duration() const { return config_.duration; }
+
+  /// The time warp s(t) and its derivatives (derivative 0, 1, 2).
+  double TimeWarp(double t, int derivative = 0) const;
+  /// True inside a window's plateau (start <= t <= end), where s'(t) == 0.
+  bool InHover(double t) const;
+
+  // UAV (body frame B = IMU frame).
+  Eigen::Vector3d UavPosition(double t) const;
+  Eigen::Vector3d UavVelocity(double t) const;
+  Eigen::Vector3d UavAcceleration(double t) const;
+  Eigen::Matrix3d UavRotation(double t) const;  ///< R_WB
+  Eigen::Vector3d UavBodyRate(double t) const;  ///< w_B with dR/dt = R [w_B]x
+  NavState UavState(double t) const;            ///< zero biases
+  /// Noise-free IMU sample (ax ay az wx wy wz): a_m = R^T (a - g_W), w_m = w_B.
+  Eigen::Matrix<double, 6, 1> UavImu(double t, const Eigen::Vector3d& g_W) const;
+
+  // UGV.
+  Eigen::Vector3d UgvPosition(double t) const;
+  Eigen::Vector3d UgvVelocity(double t) const;
+  Eigen::Vector3d UgvAcceleration(double t) const;
+  double UgvYaw(double t) const;                ///< atan2(vy, vx)
+  double UgvYawRate(double t) const;
+  Eigen::Matrix3d UgvRotation(double t) const;  ///< Rz(UgvYaw(t))
+
+  /// The UGV's path g(u) and its derivatives (derivative 0, 1, 2) in u.
+  Eigen::Vector3d Path(double u, int derivative = 0) const;
+
+ private:
+  Eigen::Vector3d JitterAt(double t, int derivative) const;
+
+  Config config_;
+  SmoothScenario angles_;  ///< only its attitude is used
+};
+
+}  // namespace kestrel::testing
