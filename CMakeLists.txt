@@ -35,6 +35,18 @@ add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(examples/figure8)
 
+# The SDK: find_package(Kestrel) gives kestrel::kestrel and kestrel_add_plugin().
+include(CMakePackageConfigHelpers)
+set(KESTREL_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Kestrel)
+install(EXPORT KestrelTargets NAMESPACE kestrel:: DESTINATION ${KESTREL_CMAKE_INSTALL_DIR})
+configure_package_config_file(cmake/KestrelConfig.cmake.in ${PROJECT_BINARY_DIR}/KestrelConfig.cmake
+  INSTALL_DESTINATION ${KESTREL_CMAKE_INSTALL_DIR}
+  PATH_VARS KESTREL_PLUGIN_INSTALL_DIR CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/KestrelConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/KestrelConfig.cmake ${PROJECT_BINARY_DIR}/KestrelConfigVersion.cmake
+  cmake/KestrelPlugin.cmake DESTINATION ${KESTREL_CMAKE_INSTALL_DIR})
+
 if(KESTREL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -4,7 +4,10 @@
 # visibility (only the KESTREL_PLUGIN symbols are exported), linked against the
 # engine library, placed in the plugin folder the engine searches last (or
 # OUTPUT_DIRECTORY) and installed beside the bundled plugins.
-# The same helper is installed with the SDK (find_package(Kestrel)).
+# The same helper is installed with the SDK (find_package(Kestrel)); out of
+# tree, the plugin lands in the project's build folder and installs into
+# <prefix>/lib/kestrel/plugins (put that on KESTREL_PLUGIN_PATH or plugin_paths).
+include(GNUInstallDirs)
 function(kestrel_add_plugin name)
   cmake_parse_arguments(ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES" ${ARGN})
   if(NOT ARG_SOURCES)
@@ -29,7 +32,11 @@ function(kestrel_add_plugin name)
     VISIBILITY_INLINES_HIDDEN ON
     LIBRARY_OUTPUT_DIRECTORY ${ARG_OUTPUT_DIRECTORY}
     INSTALL_RPATH "$ORIGIN/../..")
-  if(NOT ARG_NO_INSTALL AND DEFINED KESTREL_PLUGIN_INSTALL_DIR)
-    install(TARGETS ${name} LIBRARY DESTINATION ${KESTREL_PLUGIN_INSTALL_DIR})
+  if(NOT ARG_NO_INSTALL)
+    if(DEFINED KESTREL_PLUGIN_INSTALL_DIR)
+      install(TARGETS ${name} LIBRARY DESTINATION ${KESTREL_PLUGIN_INSTALL_DIR})
+    else()
+      install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)
+    endif()
   endif()
 endfunction()

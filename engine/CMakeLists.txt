@@ -1,6 +1,7 @@
 # The engine library (libkestrel.so): everything that knows no sensor.
 add_library(kestrel SHARED
   src/core/error.cpp
+  src/core/flag_signal.cpp
   src/core/measurement_types.cpp
   src/core/nav_state.cpp
   src/core/params.cpp
@@ -9,6 +10,7 @@ add_library(kestrel SHARED
   src/config/config_node.cpp
   src/config/validate.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/json_schema.cpp
   src/plugins/plugin_registry.cpp
   src/graph/graph.cpp
   src/graph/right_quaternion_manifold.cpp
@@ -48,12 +50,15 @@ add_executable(kestrel_cli
   src/cli/main.cpp
   src/cli/run_command.cpp
   src/cli/plugins_command.cpp
+  src/cli/schema_command.cpp
 )
 set_target_properties(kestrel_cli PROPERTIES OUTPUT_NAME kestrel INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 
-install(TARGETS kestrel kestrel_cli
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set_target_properties(kestrel PROPERTIES EXPORT_NAME kestrel)
+install(TARGETS kestrel EXPORT KestrelTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS kestrel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/kestrel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -8,6 +8,7 @@ packages=(
   libboost-dev libboost-filesystem-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev binutils
+  python3 python3-yaml python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do

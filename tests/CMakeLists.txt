@@ -47,7 +47,6 @@ kestrel_test(plugin_tests
   ${PLUGIN_DIR}/position_prior/position_residual.cpp
   ${PLUGIN_DIR}/uwb_range/range_residual.cpp
   ${PLUGIN_DIR}/altimeter/altimeter_residual.cpp
-  ${PLUGIN_DIR}/hover/hover_residual.cpp
   ${PLUGIN_DIR}/velocity/velocity_residual.cpp
   INCLUDES ${PLUGIN_DIR})
 
@@ -68,3 +67,13 @@ kestrel_test(e2e_tests
   e2e/association_test.cpp
   e2e/study_factor_errors_test.cpp
   LIBS nlohmann_json::nlohmann_json)
+
+# The SDK: install, then build and test the out-of-tree examples against it.
+add_test(NAME sdk_out_of_tree_examples
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree_examples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sdk_work)
+set_tests_properties(sdk_out_of_tree_examples PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
+add_test(NAME schema_validates_shipped_configs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_schema.sh $<TARGET_FILE:kestrel_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/schema_work)

@@ -1,1 +1,1 @@
-kestrel_add_plugin(hover SOURCES hover_residual.cpp plugin.cpp)
+kestrel_add_plugin(hover SOURCES plugin.cpp)

@@ -28,21 +28,4 @@ class HoverResidual final : public StateResidual {
   Eigen::Vector3d inv_sigma_;
 };
 
-/// The hover flag as a piecewise-constant signal: each sample holds from its
-/// stamp until the next one (or for at most `max_age` when no sample follows).
-class HoverSignal {
- public:
-  HoverSignal(kestrel::Time settle, kestrel::Time max_age) : settle_(settle), max_age_(max_age) {}
-  /// A new sample; stamps must not decrease.
-  void Add(kestrel::Time stamp, bool hovering);
-  /// True when the signal reports hover at t, has for at least `settle`, and
-  /// its last sample is at most `max_age` old. Valid for t >= the last sample.
-  bool Hovering(kestrel::Time t) const;
-
- private:
-  kestrel::Time settle_, max_age_;
-  bool have_ = false, hovering_ = false;
-  kestrel::Time last_ = 0, since_ = 0;
-};
-
 }  // namespace kestrel::hover

@@ -1,6 +1,7 @@
 // Plugin "hover": a zero-velocity factor at every state of the body that
 // falls inside a hover interval reported by the autopilot's flag stream.
 #include "hover_residual.hpp"
+#include "kestrel/flag_signal.hpp"
 #include "kestrel/plugin.hpp"
 
 namespace {
@@ -32,7 +33,7 @@ class Hover final : public kestrel::FactorPlugin {
   }
 
   void OnNewState(const kestrel::StateInfo& s, kestrel::FactorContext& ctx) override {
-    if (s.ref.body != body_ || !signal_.Hovering(s.stamp)) return;
+    if (s.ref.body != body_ || !signal_.On(s.stamp)) return;
     ctx.AddOn({s.ref}, std::make_unique<kestrel::hover::HoverResidual>(sigma_), nullptr);
   }
 
@@ -42,7 +43,7 @@ class Hover final : public kestrel::FactorPlugin {
   Eigen::Vector3d sigma_;
   std::string hover_value_;
   bool mode_stream_;
-  kestrel::hover::HoverSignal signal_;
+  kestrel::FlagSignal signal_;
 };
 
 kestrel::PluginDescriptor Describe() {

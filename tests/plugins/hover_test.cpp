@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "hover/hover_residual.hpp"
+#include "kestrel/flag_signal.hpp"
 #include "kestrel/testing/jacobian_check.hpp"
 #include "small_solve.hpp"
 
@@ -30,23 +31,23 @@ TEST(HoverResidual, AloneDrivesVelocityToZero) {
   EXPECT_LT(x[0].v_W.norm(), 1e-8);
 }
 
-TEST(HoverSignal, IntervalsSettleAndStaleness) {
+TEST(FlagSignal, IntervalsSettleAndStaleness) {
   const Time s = kNanosPerSecond;
-  HoverSignal h(/*settle=*/s / 2, /*max_age=*/s);
-  EXPECT_FALSE(h.Hovering(0));
+  FlagSignal h(/*settle=*/s / 2, /*max_age=*/s);
+  EXPECT_FALSE(h.On(0));
   h.Add(0, false);
-  EXPECT_FALSE(h.Hovering(s / 10));
+  EXPECT_FALSE(h.On(s / 10));
   h.Add(1 * s, true);
-  EXPECT_FALSE(h.Hovering(1 * s + s / 4));  // settling
+  EXPECT_FALSE(h.On(1 * s + s / 4));  // settling
   h.Add(1 * s + s / 2, true);                // still hovering: the run started at 1 s
-  EXPECT_TRUE(h.Hovering(1 * s + s / 2));
-  EXPECT_TRUE(h.Hovering(2 * s));
-  EXPECT_FALSE(h.Hovering(3 * s));  // last sample 1.5 s old > max_age
+  EXPECT_TRUE(h.On(1 * s + s / 2));
+  EXPECT_TRUE(h.On(2 * s));
+  EXPECT_FALSE(h.On(3 * s));  // last sample 1.5 s old > max_age
   h.Add(3 * s, false);
-  EXPECT_FALSE(h.Hovering(3 * s));
+  EXPECT_FALSE(h.On(3 * s));
   h.Add(4 * s, true);
-  EXPECT_FALSE(h.Hovering(4 * s + s / 10));  // a new run settles again
-  EXPECT_TRUE(h.Hovering(4 * s + s / 2));
+  EXPECT_FALSE(h.On(4 * s + s / 10));  // a new run settles again
+  EXPECT_TRUE(h.On(4 * s + s / 2));
 }
 
 }  // namespace

@@ -17,6 +17,8 @@ struct RunOptions {
 int Run(const RunOptions& options);
 int Validate(const RunOptions& options);
 int ListPlugins(const std::string& pipeline, const std::string& describe);
+/// Prints (or writes to `output`) the JSON Schema of the DSL with every plugin found.
+int WriteSchema(const std::string& pipeline, const std::string& output);
 /// Writes docs/plugins/<name>.md for every bundled plugin.
 int WritePluginMarkdown(const std::string& dir);
 

@@ -38,10 +38,16 @@ int main(int argc, char** argv) {
   std::string markdown_dir;
   plug_cmd->add_option("--markdown", markdown_dir, "write <dir>/<plugin>.md for every bundled plugin");
 
+  std::string schema_pipeline, schema_output;
+  auto* schema_cmd = app.add_subcommand("schema", "write the JSON Schema of the pipeline DSL, with every plugin found");
+  schema_cmd->add_option("--pipeline", schema_pipeline, "also search this pipeline's plugin_paths");
+  schema_cmd->add_option("-o,--output", schema_output, "file to write (default: standard output)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
+    if (*schema_cmd) return kestrel::cli::WriteSchema(schema_pipeline, schema_output);
     if (*plug_cmd && !markdown_dir.empty()) return kestrel::cli::WritePluginMarkdown(markdown_dir);
     if (*plug_cmd) return kestrel::cli::ListPlugins(plugins_pipeline, describe);
   } catch (const kestrel::ConfigError& e) {
