@@ -18,14 +18,20 @@
 //   vo_velocity.csv        velocity   30 Hz  UAV velocity in the BODY frame, R_WB^T v_W + noise
 //   hover.csv              flag       10 Hz  1 inside a hover window (autopilot report),
 //                                           optional latency and false reports
-//   hover_windows.csv      t_start,t_end     the true hover plateaus (data clock)
+//   hover_windows.csv      t_start,t_end     the true hover plateaus that begin within
+//                                           the data (data clock)
 //   lidar_windows.csv      t_start,t_end     the LiDAR visibility windows (data clock)
+// Defaults (150 s): hover plateaus [22,29] [58,64] [95,103] [128,135] s (1.5 s
+// smoothstep ramps); LiDAR visible 40 % of the time in 4 evenly spaced blocks
+// [0,15] [37.5,52.5] [75,90] [112.5,127.5] s, so every hover falls in a LiDAR gap
+// of 22.5 s (the case the hover factor is for). The blocks scale with --duration,
+// the hover windows do not. --hover-false-rate flips each hover report with that
+// probability (false hovers and missed hovers alike).
 // Each IMU sample stamped t_k holds the value at the middle of [t_k, t_k+dt),
 // the interval a zero-order-hold integrator applies it to. Every sensor draws
 // from its own random stream (seeded from --seed and the sensor), so changing
 // one sensor's options does not change the others' noise.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -124,12 +130,11 @@ int main(int argc, char** argv) {
   app.add_option("--gyro-noise", gyro_nd, "rad/s/sqrt(Hz)")->check(CLI::NonNegativeNumber);
   app.add_option("--accel-bias-rw", accel_rw, "m/s^3/sqrt(Hz)")->check(CLI::NonNegativeNumber);
   app.add_option("--gyro-bias-rw", gyro_rw, "rad/s^2/sqrt(Hz)")->check(CLI::NonNegativeNumber);
-  app.add_option("--accel-bias", accel_bias, "initial accel bias, m/s^2 (3 values)")
-      ->expected(3);
+  app.add_option("--accel-bias", accel_bias, "initial accel bias, m/s^2 (3 values)")->expected(3);
   app.add_option("--gyro-bias", gyro_bias, "initial gyro bias, rad/s (3 values)")->expected(3);
-  app.add_option("--hover-windows", hover_windows_flat,
-                 "hover plateaus as start end pairs, s from the start; default" +
-                     hover_default.str())
+  app.add_option(
+         "--hover-windows", hover_windows_flat,
+         "hover plateaus as start end pairs, s from the start; default" + hover_default.str())
       ->expected(2, 1000)
       ->type_name("START END ...");
   bool no_hover = false;
@@ -201,9 +206,10 @@ int main(int argc, char** argv) {
 
   std::filesystem::create_directories(out);
   const Eigen::Vector3d g(0, 0, -9.81);
-  const char* names[] = {"uav_imu",     "uav_truth", "uav_truth_velocity", "uav_truth_bias",
-                         "ugv_truth",   "ugv_odom",  "lidar",              "uwb",
-                         "altimeter",   "vo_velocity", "hover",            "hover_windows",
+  const char* names[] = {"uav_imu",        "uav_truth", "uav_truth_velocity",
+                         "uav_truth_bias", "ugv_truth", "ugv_odom",
+                         "lidar",          "uwb",       "altimeter",
+                         "vo_velocity",    "hover",     "hover_windows",
                          "lidar_windows"};
   constexpr int kFiles = sizeof names / sizeof names[0];
   std::ofstream f[kFiles];
@@ -254,8 +260,8 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d a = m.head<3>() + ba + imu_rng.Normal3(accel_nd / std::sqrt(dt));
     const Eigen::Vector3d w = m.tail<3>() + bg + imu_rng.Normal3(gyro_nd / std::sqrt(dt));
     const std::string ts = Stamp(t);
-    std::snprintf(line, sizeof line, "%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", ts.c_str(), a.x(),
-                  a.y(), a.z(), w.x(), w.y(), w.z());
+    std::snprintf(line, sizeof line, "%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", ts.c_str(), a.x(), a.y(),
+                  a.z(), w.x(), w.y(), w.z());
     imu << line;
     std::snprintf(line, sizeof line, "%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f\n", ts.c_str(), ba.x(),
                   ba.y(), ba.z(), bg.x(), bg.y(), bg.z());
@@ -346,8 +352,12 @@ int main(int argc, char** argv) {
     hover << line;
   });
 
-  for (const auto& w : sc.HoverWindows())
+  long n_windows = 0;  // those that begin within the data (not clipped)
+  for (const auto& w : sc.HoverWindows()) {
+    if (w.start > duration) continue;
     hover_win << Stamp(w.start) << "," << Stamp(w.end) << "\n";
+    ++n_windows;
+  }
   double visible = 0.0;
   for (const auto& w : lidar_windows) {
     lidar_win << Stamp(w.start) << "," << Stamp(w.end) << "\n";
@@ -360,6 +370,6 @@ int main(int argc, char** argv) {
             << lidar_windows.size() << " windows), " << n_uwb << " UWB (" << n_outliers
             << " outliers), " << n_alt << " altimeter, " << n_vo << " VO, " << n_hover
             << " hover flags (" << n_hover_on << " on, " << n_hover_wrong << " wrong), "
-            << sc.HoverWindows().size() << " hover windows\n";
+            << n_windows << " hover windows\n";
   return 0;
 }

@@ -53,8 +53,7 @@ void CheckDerivatives(const HoverScenario& s) {
     EXPECT_LT((u_num - s.UgvVelocity(t)).norm(), kTol) << "t = " << t;
     const Eigen::Vector3d ua_num = (s.UgvVelocity(t + kH) - s.UgvVelocity(t - kH)) / (2 * kH);
     EXPECT_LT((ua_num - s.UgvAcceleration(t)).norm(), kTol) << "t = " << t;
-    const double yaw_num =
-        so3::WrapAngle(s.UgvYaw(t + kH) - s.UgvYaw(t - kH)) / (2 * kH);
+    const double yaw_num = so3::WrapAngle(s.UgvYaw(t + kH) - s.UgvYaw(t - kH)) / (2 * kH);
     EXPECT_NEAR(yaw_num, s.UgvYawRate(t), kTol) << "t = " << t;
   }
 }

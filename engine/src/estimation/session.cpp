@@ -475,17 +475,25 @@ void Session::Solve() {
                   "and the first-state priors in bodies.<name>.prior)");
   };
   solve();
-  bool gated = false;
-  for (auto& f : graph_.factors())
-    if (f.gate > 0) {
-      double chi2 = graph_.SquaredResidual(f);
-      if (chi2 > f.gate || chi2 < 0) {
-        f.rejected = true;
-        ++stats_[f.instance].rejected;
-        gated = true;
-      }
+  // The gate, against the current estimate: reject factors whose r^T r
+  // exceeds their chi-square quantile, re-admit rejected ones that now fit,
+  // and solve again until the set is stable (a contaminated first estimate
+  // inflates the residuals of good measurements near bad ones).
+  constexpr int kGateRounds = 5;
+  for (int round = 0; round < kGateRounds; ++round) {
+    bool changed = false;
+    for (auto& f : graph_.factors()) {
+      if (f.gate <= 0) continue;
+      const double chi2 = graph_.SquaredResidual(f);
+      const bool reject = chi2 > f.gate || chi2 < 0;
+      changed = changed || reject != f.rejected;
+      f.rejected = reject;
     }
-  if (gated) solve();
+    if (!changed) break;
+    solve();
+  }
+  for (const auto& f : graph_.factors())
+    if (f.rejected) ++stats_[f.instance].rejected;
   const int rounds = static_cast<int>(pipeline_.estimator.Int("relinearize_rounds"));
   for (int round = 1; round < rounds; ++round) {
     bool changed = false;

@@ -135,10 +135,8 @@ SmoothScenario::Axis HoverScenario::DefaultYaw() {
 HoverScenario::HoverScenario() : HoverScenario(Config{}) {}
 
 HoverScenario::HoverScenario(Config config)
-    : config_(std::move(config)),
-      angles_({}, {}, {}, config_.roll, config_.pitch, config_.yaw) {
-  if (!(config_.ramp > 0.0))
-    throw std::invalid_argument("HoverScenario: ramp must be positive");
+    : config_(std::move(config)), angles_({}, {}, {}, config_.roll, config_.pitch, config_.yaw) {
+  if (!(config_.ramp > 0.0)) throw std::invalid_argument("HoverScenario: ramp must be positive");
   if (!(config_.ugv_period > 0.0))
     throw std::invalid_argument("HoverScenario: ugv_period must be positive");
   const auto& h = config_.hover;

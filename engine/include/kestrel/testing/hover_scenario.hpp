@@ -2,10 +2,9 @@
 // truth, for end-to-end tests of the study's factors (PAPER.md).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "kestrel/nav_state.hpp"
 #include "kestrel/testing/scenario.hpp"
@@ -99,7 +98,7 @@ class HoverScenario {
   Eigen::Vector3d UgvPosition(double t) const;
   Eigen::Vector3d UgvVelocity(double t) const;
   Eigen::Vector3d UgvAcceleration(double t) const;
-  double UgvYaw(double t) const;                ///< atan2(vy, vx)
+  double UgvYaw(double t) const;  ///< atan2(vy, vx)
   double UgvYawRate(double t) const;
   Eigen::Matrix3d UgvRotation(double t) const;  ///< Rz(UgvYaw(t))
 
