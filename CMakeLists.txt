@@ -34,6 +34,7 @@ include(KestrelPlugin)
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(examples/figure8)
+add_subdirectory(examples/uav_ugv)
 
 # The SDK: find_package(Kestrel) gives kestrel::kestrel and kestrel_add_plugin().
 include(CMakePackageConfigHelpers)

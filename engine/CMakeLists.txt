@@ -25,6 +25,7 @@ add_library(kestrel SHARED
   src/io/run_outputs.cpp
   src/testing/jacobian_check.cpp
   src/testing/scenario.cpp
+  src/testing/hover_scenario.cpp
 )
 add_library(kestrel::kestrel ALIAS kestrel)
 target_include_directories(kestrel

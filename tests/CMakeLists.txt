@@ -10,6 +10,7 @@ target_link_libraries(kestrel_test_support PUBLIC kestrel_internal)
 set(KESTREL_TEST_DEFINITIONS
   KESTREL_BIN="$<TARGET_FILE:kestrel_cli>"
   KESTREL_SIM_BIN="$<TARGET_FILE:kestrel_figure8_sim>"
+  KESTREL_UAV_UGV_SIM_BIN="$<TARGET_FILE:kestrel_uav_ugv_sim>"
   KESTREL_LIB="$<TARGET_FILE:kestrel>"
   KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KESTREL_BUNDLED_PLUGIN_DIR="${KESTREL_PLUGIN_BUILD_DIR}"
@@ -22,7 +23,7 @@ function(kestrel_test name)
   target_link_libraries(${name} PRIVATE kestrel_internal kestrel_test_support GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE ${KESTREL_TEST_DEFINITIONS})
-  add_dependencies(${name} kestrel_cli kestrel_figure8_sim test_plugins csv_source position_prior imu_preintegration
+  add_dependencies(${name} kestrel_cli kestrel_figure8_sim kestrel_uav_ugv_sim test_plugins csv_source position_prior imu_preintegration
     uwb_range altimeter hover velocity)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -55,6 +56,7 @@ kestrel_test(imu_preintegration_tests
   imu_preintegration/imu_factor_test.cpp
   imu_preintegration/covariance_monte_carlo_test.cpp
   imu_preintegration/scenario_test.cpp
+  imu_preintegration/hover_scenario_test.cpp
   ${PLUGIN_DIR}/imu_preintegration/preintegration.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_factor.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_motion_model.cpp

@@ -110,7 +110,7 @@ std::vector<HoverScenario::Window> HoverScenario::DefaultHoverWindows() {
   return {{22.0, 29.0}, {58.0, 64.0}, {95.0, 103.0}, {128.0, 135.0}};
 }
 
-// Jitter: a few cm at 0.3-0.7 Hz; hover speed RMS ~0.04 m/s, max ~0.1 m/s.
+// Jitter: a few cm at 0.3-0.7 Hz; hover speed RMS ~0.038 m/s, max ~0.065 m/s.
 std::vector<HoverScenario::Jitter> HoverScenario::DefaultJitterX() {
   return {{0.015, 0.31, 0.0}, {0.005, 0.67, 1.1}};
 }
