@@ -149,6 +149,65 @@ TEST(StateCost, JacobiansOnParameterBlocksMatchNumericThroughThePredictor) {
   }
 }
 
+// Numeric Jacobian of a StateCost over all its base states, compared with the
+// analytic ambient Jacobians mapped back to the tangent space.
+void CheckCostJacobians(StateCost& cost, std::vector<StateBlocks>& blocks) {
+  const int rows = cost.num_residuals();
+  std::vector<double*> params;
+  for (auto& b : blocks)
+    for (int k = 0; k < 5; ++k) params.push_back(b.Block(k));
+  std::vector<RowMat> J(params.size());
+  std::vector<double*> Jp(params.size());
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    J[k].setZero(rows, StateBlocks::kAmbientSizes[k % 5]);
+    Jp[k] = J[k].data();
+  }
+  Eigen::VectorXd r0(rows);
+  ASSERT_TRUE(cost.Evaluate(params.data(), r0.data(), Jp.data()));
+  RightQuaternionManifold m;
+  const double h = 1e-6;
+  for (std::size_t s = 0; s < blocks.size(); ++s) {
+    const NavState x0 = blocks[s].Get();
+    for (int i = 0; i < 15; ++i) {
+      NavState::Tangent d = NavState::Tangent::Zero();
+      d[i] = h;
+      Eigen::VectorXd rp(rows), rm(rows);
+      blocks[s].Set(x0.Plus(d));
+      cost.Evaluate(params.data(), rp.data(), nullptr);
+      blocks[s].Set(x0.Plus(-d));
+      cost.Evaluate(params.data(), rm.data(), nullptr);
+      blocks[s].Set(x0);
+      Eigen::VectorXd num = (rp - rm) / (2 * h), ana;
+      const int block = i / 3, col = i % 3;
+      if (block == 0) {
+        Eigen::Matrix<double, 4, 3, Eigen::RowMajor> P;
+        m.PlusJacobian(blocks[s].q, P.data());
+        ana = (J[5 * s] * P).col(col);
+      } else {
+        ana = J[5 * s + block].col(col);
+      }
+      EXPECT_LT((num - ana).norm(), 1e-6 * std::max(1.0, num.norm())) << "base " << s << " tangent " << i;
+    }
+  }
+}
+
+TEST(StateCost, InterpolatedSlotBetweenTwoStates) {
+  auto residual = std::make_shared<TwoStateResidual>();
+  std::vector<StateCost::Slot> slots(2);
+  slots[0].predictor = std::make_shared<ConstantVelocityPredictor>();
+  slots[1].bases = 2;
+  slots[1].alpha = 0.3;
+  StateCost cost(residual, slots);
+  EXPECT_EQ(cost.NumBases(), 3);
+  EXPECT_EQ(cost.parameter_block_sizes().size(), 15u);
+  std::vector<StateBlocks> blocks(3);
+  for (int k = 0; k < 3; ++k) blocks[k].Set(testing::RandomState(20 + k));
+  CheckCostJacobians(cost, blocks);
+  slots[1].alpha = 0.8;
+  StateCost cost2(residual, slots);
+  CheckCostJacobians(cost2, blocks);
+}
+
 TEST(StatePrior, JacobianMatchesNumeric) {
   NavState x0 = testing::RandomState(7), x = testing::RandomState(8);
   NavState::Tangent sig;

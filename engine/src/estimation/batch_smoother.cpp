@@ -2,6 +2,7 @@
 
 #include <ceres/covariance.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -30,7 +31,7 @@ BatchSmoother::BatchSmoother(const Params& solver) {
   options_.logging_type = solver.Bool("verbose") ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
 }
 
-void BatchSmoother::Build(Graph& graph) {
+void BatchSmoother::Build(Graph& graph, const RoleOf* role) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -38,6 +39,15 @@ void BatchSmoother::Build(Graph& graph) {
   problem_ = std::make_unique<ceres::Problem>(po);
   for (auto& f : graph.factors()) {
     if (f.rejected) continue;
+    if (role) {
+      bool any_variable = false, any_excluded = false;
+      for (const auto& st : f.states) {
+        const Role r = (*role)(st);
+        any_variable = any_variable || r == Role::kVariable;
+        any_excluded = any_excluded || r == Role::kExcluded;
+      }
+      if (!any_variable || any_excluded) continue;
+    }
     std::vector<double*> blocks = graph.ParameterBlocks(f);
     problem_->AddResidualBlock(f.cost.get(), f.loss, blocks);
   }
@@ -47,7 +57,9 @@ void BatchSmoother::Build(Graph& graph) {
       StateBlocks& blocks = graph.Blocks(s.ref);
       if (!problem_->HasParameterBlock(blocks.q)) continue;
       problem_->SetManifold(blocks.q, &manifold_);
-      if (position_only) {
+      if (role && (*role)(s.ref) != Role::kVariable) {
+        for (int k = 0; k < StateBlocks::kNumBlocks; ++k) problem_->SetParameterBlockConstant(blocks.Block(k));
+      } else if (position_only) {
         for (int k : {0, 2, 3, 4}) problem_->SetParameterBlockConstant(blocks.Block(k));
       }
     }
@@ -55,10 +67,23 @@ void BatchSmoother::Build(Graph& graph) {
 }
 
 SolveReport BatchSmoother::Solve(Graph& graph) {
-  auto t0 = std::chrono::steady_clock::now();
   Build(graph);
+  return Run(options_);
+}
+
+SolveReport BatchSmoother::SolveSubset(Graph& graph, const RoleOf& role, int max_iterations) {
+  Build(graph, &role);
+  ceres::Solver::Options options = options_;
+  options.max_num_iterations = max_iterations;
+  options.minimizer_progress_to_stdout = false;
+  options.logging_type = ceres::SILENT;
+  return Run(options);
+}
+
+SolveReport BatchSmoother::Run(const ceres::Solver::Options& options) {
+  auto t0 = std::chrono::steady_clock::now();
   ceres::Solver::Summary summary;
-  ceres::Solve(options_, problem_.get(), &summary);
+  ceres::Solve(options, problem_.get(), &summary);
   SolveReport r;
   r.iterations = static_cast<int>(summary.iterations.size()) - 1;
   r.initial_cost = summary.initial_cost;

@@ -156,6 +156,10 @@ void Session::Setup() {
 void Session::Run() {
   auto t0 = std::chrono::steady_clock::now();
   Setup();
+  initialised_.assign(bodies_.size(), 0);
+  const Params& init = pipeline_.estimator.Struct("initialization");
+  const bool incremental = init.String("mode") == "incremental";
+  const Time every = FromSeconds(init.Double("every_s"));
   Time previous = std::numeric_limits<Time>::min();
   std::string previous_origin;
   while (auto m = source_->Next()) {
@@ -170,6 +174,14 @@ void Session::Run() {
     ++report_.measurements;
     CreateStatesUpTo(m->stamp, false);
     Deliver(*m);
+    if (incremental && m->stamp >= next_init_solve_) {
+      if (next_init_solve_ == std::numeric_limits<Time>::min()) {
+        next_init_solve_ = m->stamp + every;
+      } else {
+        InitialisationSolve(m->stamp);
+        next_init_solve_ = m->stamp + every;
+      }
+    }
   }
   data_done_ = true;
   CreateStatesUpTo(std::numeric_limits<Time>::max(), true);
@@ -278,7 +290,8 @@ void Session::InitialiseEstimates() {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const BodyRuntime& br = bodies_[b];
     const auto& states = graph_.States(static_cast<int>(b));
-    if (states.empty()) continue;
+    std::size_t& done = initialised_.at(b);
+    if (done >= states.size()) continue;
     const Params& in = br.cfg->initial;
     const bool from_truth = in.String("from") == "truth";
     const bool guess_truth = in.String("guess") == "truth";
@@ -290,23 +303,30 @@ void Session::InitialiseEstimates() {
       }
       return x;
     };
-    NavState x0 = InitialFirstState(static_cast<int>(b));
-    if (from_truth || br.cfg->position_only) {
-      auto xt = truth_at(states[0].stamp);
-      if (!xt && from_truth)
-        throw DataError("bodies." + br.cfg->name + ".initial.from: truth: the truth topic '" +
-                        br.cfg->truth_topic + "' has no pose at the first state time " +
-                        FormatSeconds(states[0].stamp) + " s" +
-                        (br.truth.empty() ? " (no truth at all)"
-                                          : " (truth covers " + FormatSeconds(br.truth.first()) + " to " +
-                                                FormatSeconds(br.truth.last()) + " s)"));
-      if (xt) x0 = *xt;
+    if (done == 0) {
+      NavState x0 = InitialFirstState(static_cast<int>(b));
+      if (from_truth) {
+        auto xt = truth_at(states[0].stamp);
+        if (!xt)
+          throw DataError("bodies." + br.cfg->name + ".initial.from: truth: the truth topic '" +
+                          br.cfg->truth_topic + "' has no pose at the first state time " +
+                          FormatSeconds(states[0].stamp) + " s" +
+                          (br.truth.empty() ? " (no truth at all)"
+                                            : " (truth covers " + FormatSeconds(br.truth.first()) + " to " +
+                                                  FormatSeconds(br.truth.last()) + " s)"));
+        x0 = *xt;
+        if (br.cfg->position_only) x0.q_WB.setIdentity(), x0.v_W.setZero();
+      }
+      graph_.Set(states[0].ref, x0);
+      done = 1;
     }
-    graph_.Set(states[0].ref, x0);
-    for (std::size_t k = 1; k < states.size(); ++k) {
+    for (std::size_t k = done; k < states.size(); ++k) {
       NavState prev = graph_.Get(states[k - 1].ref);
       std::optional<NavState> guess;
-      if (guess_truth || br.cfg->position_only) guess = truth_at(states[k].stamp);
+      if (guess_truth) {
+        guess = truth_at(states[k].stamp);
+        if (guess && br.cfg->position_only) guess->q_WB.setIdentity(), guess->v_W.setZero();
+      }
       if (!guess && br.motion) {
         auto pred = br.motion->Predictor(states[k - 1].stamp, states[k].stamp, prev);
         NavState x;
@@ -314,7 +334,33 @@ void Session::InitialiseEstimates() {
       }
       graph_.Set(states[k].ref, guess ? *guess : prev);
     }
+    done = states.size();
   }
+}
+
+void Session::InitialisationSolve(Time t) {
+  auto t0 = std::chrono::steady_clock::now();
+  InitialiseEstimates();
+  if (!smoother_) smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
+  const Params& init = pipeline_.estimator.Struct("initialization");
+  const Time from = t - FromSeconds(init.Double("window_s"));
+  const Graph& g = graph_;
+  // States before the window anchor it (held); each body's newest state and
+  // every factor on it wait for the next solve: measurements at its own time
+  // may not have arrived, and its value is only a guess.
+  using Role = BatchSmoother::Role;
+  auto role = [&](const StateRef& s) {
+    const auto& states = g.States(s.body);
+    if (s.index + 1 == static_cast<int>(states.size())) return Role::kExcluded;
+    return states[s.index].stamp >= from ? Role::kVariable : Role::kConstant;
+  };
+  smoother_->SolveSubset(graph_, role, static_cast<int>(init.Int("max_iterations")));
+  // The newest states were not solved: guess them again next time, from the
+  // solved states before them.
+  for (std::size_t b = 0; b < initialised_.size(); ++b)
+    if (initialised_[b] > 1) initialised_[b] = std::min(initialised_[b], graph_.States(static_cast<int>(b)).size() - 1);
+  ++report_.initialisation_solves;
+  report_.initialisation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Session::AddFirstStatePriors() {
@@ -375,31 +421,43 @@ bool Session::TryResolve(Request& r, bool final_pass) {
     Time period = br.period > 0 ? br.period
                  : (!br.cfg->follow.empty() ? bodies_[pipeline_.BodyIndex(br.cfg->follow)].period : 0);
     StateCost::Slot slot;
-    StateRef use = si.ref;
     const bool is_last = idx + 1 == static_cast<int>(states.size());
-    if (si.stamp != r.stamp) {
-      if (inst.nearest || !br.motion) {
-        if (is_last && !final_pass) return false;  // wait for the next state
-        if (!is_last && states[idx + 1].stamp - r.stamp < r.stamp - si.stamp) use = states[idx + 1].ref;
-        if (is_last && period > 0 && r.stamp - si.stamp > period) {
+    if (si.stamp == r.stamp) {
+      refs.push_back(si.ref);
+    } else if (br.motion && !inst.nearest) {
+      // Exact: predict the state at the measurement's time from the one before.
+      if (is_last && final_pass && period > 0 && r.stamp - si.stamp > period) {
+        ++st.skipped["after the last state of " + br.cfg->name];
+        return true;
+      }
+      auto pred = br.motion->Predictor(si.stamp, r.stamp, graph_.Get(si.ref));
+      if (!pred) {
+        ++st.skipped["no motion data to predict " + br.cfg->name + " at the measurement time"];
+        return true;
+      }
+      slot.predictor = std::move(pred);
+      refs.push_back(si.ref);
+    } else {
+      if (is_last && !final_pass) return false;  // wait for the next state
+      if (is_last) {
+        if (period > 0 && r.stamp - si.stamp > period / 2) {
           ++st.skipped["after the last state of " + br.cfg->name];
           return true;
         }
+        refs.push_back(si.ref);
+      } else if (inst.nearest) {
+        const StateInfo& next = states[idx + 1];
+        refs.push_back(next.stamp - r.stamp < r.stamp - si.stamp ? next.ref : si.ref);
       } else {
-        if (is_last && final_pass && period > 0 && r.stamp - si.stamp > period) {
-          ++st.skipped["after the last state of " + br.cfg->name];
-          return true;
-        }
-        auto pred = br.motion->Predictor(si.stamp, r.stamp, graph_.Get(si.ref));
-        if (!pred) {
-          ++st.skipped["no motion data to predict " + br.cfg->name + " at the measurement time"];
-          return true;
-        }
-        slot.predictor = std::move(pred);
+        // Exact for a body without a motion model: interpolate its two states.
+        const StateInfo& next = states[idx + 1];
+        slot.bases = 2;
+        slot.alpha = ToSeconds(r.stamp - si.stamp) / ToSeconds(next.stamp - si.stamp);
+        refs.push_back(si.ref);
+        refs.push_back(next.ref);
       }
     }
-    refs.push_back(use);
-    times.push_back(slot.predictor ? r.stamp : states[use.index].stamp);
+    times.push_back(slot.predictor || slot.bases == 2 ? r.stamp : states[refs.back().index].stamp);
     slots.push_back(std::move(slot));
   }
   GraphFactor f;
@@ -454,9 +512,9 @@ void Session::Skip(const Measurement&, const std::string& reason) {
 void Session::RefreshPredictors() {
   for (auto& f : graph_.factors()) {
     auto& slots = f.cost->slots();
-    for (std::size_t k = 0; k < slots.size(); ++k) {
+    for (std::size_t k = 0, b = 0; k < slots.size(); b += slots[k].bases, ++k) {
       if (!slots[k].predictor) continue;
-      const StateRef& s = f.states[k];
+      const StateRef& s = f.states[b];
       const BodyRuntime& br = bodies_[s.body];
       auto pred = br.motion->Predictor(graph_.States(s.body)[s.index].stamp, f.slot_times[k], graph_.Get(s));
       if (pred) slots[k].predictor = std::move(pred);
@@ -465,7 +523,7 @@ void Session::RefreshPredictors() {
 }
 
 void Session::Solve() {
-  smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
+  if (!smoother_) smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
   auto solve = [&]() {
     SolveReport r = smoother_->Solve(graph_);
     report_.solves.push_back(r);

@@ -10,6 +10,7 @@
 
 #include <ceres/loss_function.h>
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -39,6 +40,8 @@ struct InstanceStats {
 
 struct RunReport {
   std::vector<SolveReport> solves;
+  int initialisation_solves = 0;
+  double initialisation_seconds = 0;
   std::vector<InstanceStats> instances;
   double wall_seconds = 0;
   double read_seconds = 0;
@@ -107,7 +110,12 @@ class Session final : public FactorContext {
   void CreateStatesUpTo(Time t, bool final_pass);
   void CreateState(int body, Time stamp);
   bool TryResolve(Request& r, bool final_pass);
+  /// Initial values of every state not yet initialised (the first state from
+  /// truth or values, later ones predicted or from truth).
   void InitialiseEstimates();
+  /// Incremental initialisation: initialise the new states, then solve the
+  /// trailing window ending at t.
+  void InitialisationSolve(Time t);
   void AddFirstStatePriors();
   void RefreshPredictors();
   void Solve();
@@ -123,6 +131,9 @@ class Session final : public FactorContext {
   std::map<std::string, std::vector<Consumer>> routes_;
   std::vector<Request> pending_;
   int current_instance_ = -1;
+  std::vector<std::size_t> initialised_;  ///< per body: states with initial values
+  Time next_init_solve_ = std::numeric_limits<Time>::min();
+  int init_solves_ = 0;
   bool data_done_ = false;
   RunReport report_;
   std::unique_ptr<BatchSmoother> smoother_;

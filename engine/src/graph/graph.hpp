@@ -18,8 +18,8 @@ namespace kestrel {
 
 struct GraphFactor {
   std::unique_ptr<StateCost> cost;
-  std::vector<StateRef> states;   ///< the graph state of each slot
-  std::vector<Time> slot_times;   ///< when each slot is evaluated (== state time if not predicted)
+  std::vector<StateRef> states;   ///< the base graph states of the slots, in order (1 or 2 per slot)
+  std::vector<Time> slot_times;   ///< when each slot is evaluated (== state time if plain)
   int instance = -1;              ///< index into the session's instances
   ceres::LossFunction* loss = nullptr;  ///< not owned
   Time stamp = 0;
@@ -55,7 +55,7 @@ class Graph {
   std::vector<GraphFactor>& factors() { return factors_; }
   const std::vector<GraphFactor>& factors() const { return factors_; }
 
-  /// The parameter blocks of a factor, five per slot.
+  /// The parameter blocks of a factor, five per base state.
   std::vector<double*> ParameterBlocks(const GraphFactor& f);
   /// Squared norm of the whitened residual at the current values (no loss).
   double SquaredResidual(const GraphFactor& f);

@@ -16,10 +16,17 @@ namespace kestrel {
 
 class StateCost final : public ceres::CostFunction {
  public:
-  /// One input state of the residual: its graph state's five parameter
-  /// blocks, and optionally a predictor from that state to the residual's time.
+  /// One input state of the residual, made from one or two graph states
+  /// (five parameter blocks each):
+  /// - one base state, as it is (no predictor), or predicted to the
+  ///   residual's time by a motion model's predictor;
+  /// - two consecutive base states, interpolated at `alpha` in [0, 1]
+  ///   (bodies without a motion model): p, v and the biases linearly, the
+  ///   attitude from the nearer state.
   struct Slot {
-    std::shared_ptr<const StatePredictor> predictor;  ///< nullptr: the state itself
+    std::shared_ptr<const StatePredictor> predictor;  ///< nullptr: no prediction
+    int bases = 1;       ///< 1, or 2 to interpolate
+    double alpha = 0.0;  ///< weight of the second base state
   };
 
   StateCost(std::shared_ptr<const StateResidual> residual, std::vector<Slot> slots);
@@ -29,6 +36,8 @@ class StateCost final : public ceres::CostFunction {
 
   const StateResidual& residual() const { return *residual_; }
   std::vector<Slot>& slots() { return slots_; }
+  /// Total number of base states (the factor's parameter blocks / 5).
+  int NumBases() const;
 
  private:
   std::shared_ptr<const StateResidual> residual_;

@@ -24,11 +24,12 @@ std::string Num(double v) {
 
 json Stats(const AxisStats& s) { return {{"rms", s.rms}, {"max", s.max}}; }
 
-json MetricsJson(const TrajectoryMetrics& m) {
+json MetricsJson(const TrajectoryMetrics& m, bool position_only) {
   json j;
   j["samples"] = m.samples;
   j["position_m"] = {{"x", Stats(m.position_axes[0])}, {"y", Stats(m.position_axes[1])},
                      {"z", Stats(m.position_axes[2])}, {"3d", Stats(m.position_3d)}};
+  if (position_only) return j;  // attitude and velocity are not estimated
   j["velocity_mps"] = {{"3d", Stats(m.velocity_3d)}};
   j["attitude_rad"] = {{"roll", Stats(m.attitude_rpy[0])}, {"pitch", Stats(m.attitude_rpy[1])},
                        {"yaw", Stats(m.attitude_rpy[2])}, {"angle", Stats(m.attitude_angle)}};
@@ -118,7 +119,7 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
       }
     }
     const TruthTrack& truth = session.truth(b);
-    if (!truth.empty()) jb["metrics"] = MetricsJson(ComputeMetrics(est, truth));
+    if (!truth.empty()) jb["metrics"] = MetricsJson(ComputeMetrics(est, truth), body.position_only);
     summary["bodies"][body.name] = jb;
   }
   long total_factors = 0;
@@ -148,7 +149,9 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
   summary["solver"] = {{"solves", solves},
                        {"iterations", iterations},
                        {"initial_cost", rep.solves.empty() ? 0.0 : rep.solves.front().initial_cost},
-                       {"final_cost", rep.solves.empty() ? 0.0 : rep.solves.back().final_cost}};
+                       {"final_cost", rep.solves.empty() ? 0.0 : rep.solves.back().final_cost},
+                       {"initialisation_solves", rep.initialisation_solves},
+                       {"initialisation_seconds", rep.initialisation_seconds}};
   if (!rep.covariance_error.empty()) summary["covariance_error"] = rep.covariance_error;
   summary["wall_time_s"] = rep.wall_seconds;
   summary["read_time_s"] = rep.read_seconds;

@@ -27,10 +27,23 @@ ParamSchema SolverSchema() {
   return s;
 }
 
+ParamSchema InitializationSchema() {
+  ParamSchema s;
+  s.Enum("mode", {"incremental", "predict"},
+         "incremental: while reading, solve a trailing window every `every_s` so that new states start from a "
+         "corrected estimate (as an incremental smoother would); predict: dead-reckon every state from the first")
+      .Default("incremental");
+  s.Double("window_s", "s", "length of the trailing window solved during incremental initialisation").Default(10.0).Min(0, false);
+  s.Double("every_s", "s", "data time between two window solves").Default(1.0).Min(0, false);
+  s.Int("max_iterations", "", "iterations of each window solve").Default(10).Min(1);
+  return s;
+}
+
 ParamSchema EstimatorSchema() {
   ParamSchema s;
   s.Enum("type", {"batch"}, "batch: every state of the run in one sparse solve").Default("batch");
   s.Struct("solver", SolverSchema(), "Ceres solver options");
+  s.Struct("initialization", InitializationSchema(), "how the states' initial values are found before the final solve");
   s.Int("relinearize_rounds", "", "solves after which motion models may re-linearise (e.g. re-preintegrate IMU at new biases)").Default(3).Min(1);
   s.Bool("covariance", "compute marginal covariances of every state (written to the state CSV and the summary)").Default(false);
   return s;

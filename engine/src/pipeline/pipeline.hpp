@@ -83,6 +83,7 @@ Pipeline ParsePipeline(const config::Node& tree, const std::string& file,
 /// Schemas of the engine's own sections (also used by docs and `kestrel schema`).
 ParamSchema SolverSchema();
 ParamSchema EstimatorSchema();
+ParamSchema InitializationSchema();
 ParamSchema InitialSchema();
 ParamSchema PriorSchema();
 ParamSchema OutputsSchema();
