@@ -70,6 +70,7 @@ kestrel_test(e2e_tests
   e2e/study_factor_errors_test.cpp
   e2e/gate_test.cpp
   e2e/study_factors_test.cpp
+  e2e/robust_loss_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
 # The SDK: install, then build and test the out-of-tree examples against it.

@@ -36,11 +36,13 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path,
   header_ = Split(line);
   for (std::size_t i = 0; i < header_.size(); ++i) {
     const std::string& h = header_[i];
-    if (h == "t" || h == "time" || h == "stamp") stamp_col_ = static_cast<int>(i);
-    if (h == "t_ns" || h == "time_ns" || h == "stamp_ns") {
-      stamp_col_ = static_cast<int>(i);
-      stamp_in_ns_ = true;
-    }
+    const bool seconds = h == "t" || h == "time" || h == "stamp";
+    const bool nanos = h == "t_ns" || h == "time_ns" || h == "stamp_ns";
+    if (!seconds && !nanos) continue;
+    if (stamp_col_ >= 0)
+      Fail("two stamp columns (" + header_[stamp_col_] + " and " + h + "); keep one");
+    stamp_col_ = static_cast<int>(i);
+    stamp_in_ns_ = nanos;
   }
   if (stamp_col_ < 0)
     Fail("no stamp column in the header (expected t, time or stamp in seconds, or t_ns, time_ns or stamp_ns in nanoseconds)");

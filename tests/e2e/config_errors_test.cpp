@@ -52,7 +52,7 @@ TEST_F(ConfigErrors, AllPluginParameterErrorsAtOnce) {
                     "    lever_arm: [0, 0]\n"                                                       // 19
                     "    sigam: 3\n");                                                              // 20
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find(P() + ":18:12: factors.pos.sigma: expected a number > 0, found -0.2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(P() + ":18:18: factors.pos.sigma[1]: expected a number > 0, found -0.2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(P() + ":19:16: factors.pos.lever_arm: expected 3 numbers (m), found a list of 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(P() + ":20:5: factors.pos.sigam: unknown key (did you mean 'sigma'?)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("3 configuration errors"), std::string::npos) << r.output;

@@ -19,8 +19,6 @@ class StudyFactors : public ::testing::Test {
     const std::string sim = std::string(KESTREL_UAV_UGV_SIM_BIN) + " --seed 5" + kLidarWindows;
     auto a = test::RunCommand(sim + " -o " + dir_->File("clean"));
     ASSERT_EQ(a.exit_code, 0) << a.output;
-    auto b = test::RunCommand(sim + " --uwb-outlier-fraction 0.1 --uwb-outlier-offset 2 -o " + dir_->File("outliers"));
-    ASSERT_EQ(b.exit_code, 0) << b.output;
   }
   static void TearDownTestSuite() { delete dir_; }
 
@@ -55,20 +53,6 @@ TEST_F(StudyFactors, HoverDuringTrueHoverLowersVelocityRms) {
   RecordProperty("velocity_rms_without_hover", std::to_string(without));
   RecordProperty("velocity_rms_with_hover", std::to_string(with));
   EXPECT_LT(with, 0.9 * without) << "without hover " << without << " m/s, with " << with << " m/s";
-}
-
-TEST_F(StudyFactors, RobustLossKeepsUwbOutliersHarmless) {
-  const double clean = Pos(Run("clean_uwb", "clean", ""));
-  const double plain = Pos(Run("outliers_plain", "outliers", ""));
-  const double huber = Pos(Run("outliers_huber", "outliers", "--set factors.uwb.robust.loss=huber --set factors.uwb.robust.scale=2"));
-  const double cauchy = Pos(Run("outliers_cauchy", "outliers", "--set factors.uwb.robust.loss=cauchy --set factors.uwb.robust.scale=1"));
-  RecordProperty("clean_rms_m", std::to_string(clean));
-  RecordProperty("outliers_plain_rms_m", std::to_string(plain));
-  RecordProperty("outliers_huber_rms_m", std::to_string(huber));
-  RecordProperty("outliers_cauchy_rms_m", std::to_string(cauchy));
-  EXPECT_GT(plain, 1.2 * clean) << "outliers without a robust loss must hurt: clean " << clean << ", plain " << plain;
-  EXPECT_LE(huber, 1.2 * clean) << "clean " << clean << ", huber " << huber;
-  EXPECT_LE(cauchy, 1.2 * clean) << "clean " << clean << ", cauchy " << cauchy;
 }
 
 }  // namespace

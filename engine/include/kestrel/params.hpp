@@ -96,7 +96,9 @@ struct ParamSpec {
   ParamSpec& Optional();
   bool optional = false;  ///< set by Optional()
 
-  bool Required() const { return !default_value && !optional; }
+  /// Must be given: no default, not optional, and (for a struct) some field
+  /// is required. Maps may always be left out (empty).
+  bool Required() const;
   /// "double", "vector[3]", "enum{world,body}", "struct", "map<struct>"
   std::string TypeString() const;
   /// The default as YAML text, or "" when there is none.

@@ -3,8 +3,9 @@
 // exports two symbols through KESTREL_PLUGIN(describe):
 //
 //   kestrel_plugin_api_version  int()                       read first, always
-//   kestrel_plugin_descriptor   const PluginDescriptor&()   read only when the
-//                                                           API versions match
+//   kestrel_plugin_layout       std::uint64_t()             a fingerprint of the
+//                                                           plugin-facing types' sizes
+//   kestrel_plugin_descriptor   const PluginDescriptor&()   read only when both match
 //
 // Example, a whole plugin's registration:
 //
@@ -27,6 +28,7 @@
 
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,7 +44,7 @@
 /// breaks binary compatibility (layout of a struct a plugin sees, a virtual
 /// function added, removed or changed, a changed meaning); see docs/plugin-guide.md.
 #ifndef KESTREL_PLUGIN_API_VERSION
-#define KESTREL_PLUGIN_API_VERSION 1
+#define KESTREL_PLUGIN_API_VERSION 2
 #endif
 
 namespace kestrel {
@@ -53,6 +55,20 @@ enum class PluginRole { kFactor, kMotionModel, kDataSource };
 
 /// "factor", "motion_model", "data_source"
 const char* PluginRoleName(PluginRole role);
+
+/// A fingerprint of the sizes of the types that cross the plugin boundary.
+/// Compiled into both the engine and each plugin: a plugin built against
+/// other headers (a forgotten API version bump, a partial rebuild) is refused
+/// instead of crashing. Inline on purpose: it must be evaluated in each binary.
+inline std::uint64_t PluginLayoutFingerprint() {
+  const std::uint64_t sizes[] = {sizeof(Measurement), sizeof(MeasurementType), sizeof(ParamValue),
+                                 sizeof(ParamSpec),   sizeof(Params),          sizeof(NavState),
+                                 sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
+                                 sizeof(SourceSetup), sizeof(TopicInfo)};
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
+  for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
+  return h;
+}
 
 using FactorFactory = std::function<std::unique_ptr<FactorPlugin>(const FactorSetup&)>;
 using MotionFactory = std::function<std::unique_ptr<MotionModel>(const MotionSetup&)>;
@@ -82,10 +98,12 @@ struct PluginDescriptor {
 #define KESTREL_PLUGIN(describe)                                                  \
   namespace kestrel_plugin_export {                                                \
   inline int ApiVersion() { return KESTREL_PLUGIN_API_VERSION; }                   \
+  inline std::uint64_t Layout() { return ::kestrel::PluginLayoutFingerprint(); }   \
   inline const ::kestrel::PluginDescriptor& Descriptor() {                         \
     static const ::kestrel::PluginDescriptor descriptor = describe();              \
     return descriptor;                                                             \
   }                                                                                \
   }                                                                                \
   BOOST_DLL_ALIAS(kestrel_plugin_export::ApiVersion, kestrel_plugin_api_version)   \
+  BOOST_DLL_ALIAS(kestrel_plugin_export::Layout, kestrel_plugin_layout)            \
   BOOST_DLL_ALIAS(kestrel_plugin_export::Descriptor, kestrel_plugin_descriptor)

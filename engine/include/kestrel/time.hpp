@@ -24,8 +24,8 @@ Time FromSeconds(double seconds);
 /// Parses a decimal number of seconds ("12.000000123", "-3", "1e-3") into
 /// nanoseconds without going through a double when the text is a plain
 /// decimal, so stamps such as 1432235498.031234567 keep every digit.
-/// Returns nullopt when the text is not a finite number or needs more than
-/// nine decimals of sub-nanosecond precision to be represented (those are rounded).
+/// Digits past the ninth decimal round to the nearest nanosecond. Returns
+/// nullopt when the text is not a finite number (or overflows int64 ns).
 std::optional<Time> ParseSeconds(std::string_view text);
 
 /// Parses an integer number of nanoseconds.

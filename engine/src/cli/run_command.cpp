@@ -21,6 +21,7 @@ Pipeline LoadAndValidate(const RunOptions& o, PluginRegistry& registry) {
 int Validate(const RunOptions& o) {
   PluginRegistry registry;
   Pipeline p = LoadAndValidate(o, registry);
+  Session(p).Prepare();  // the data source's topics against the factors, plugin set-up checks
   std::cout << o.pipeline << ": valid (" << p.bodies.size() << " bodies, " << p.factors.size()
             << " factor instances)\n";
   return 0;

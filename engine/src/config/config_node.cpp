@@ -242,7 +242,8 @@ void ApplyOverride(Node& root, const std::string& assignment) {
     if (part.empty()) throw ConfigError(where, key, "empty key in the key path");
     if (!cur->IsMap()) *cur = Node::Map(where);
     if (dot == std::string::npos) {
-      cur->Set(part, value, where);
+      if (value.IsNull()) cur->Erase(part);  // as in extends: null removes the key
+      else cur->Set(part, value, where);
       return;
     }
     Node* next = cur->Find(part);

@@ -63,7 +63,7 @@ void DeepMerge(Node& base, const Node& overlay);
 Node LoadWithExtends(const std::string& path);
 
 /// Applies "key.path=value" (value parsed as YAML, so lists and maps work);
-/// creates missing mappings. Located as "<command line>" with the override text.
+/// creates missing mappings; a null value (`~` or `null`) removes the key. Located as "<command line>" with the override text.
 void ApplyOverride(Node& root, const std::string& assignment);
 
 /// Emits the tree as YAML text (the resolved pipeline).

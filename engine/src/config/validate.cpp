@@ -200,9 +200,13 @@ bool ValidateValue(const Node& n, const ParamSpec& spec, const std::string& path
         sink.Add(n.where, path, "expected " + want + ", " + found);
         return false;
       }
-      bool ok = true;
-      for (double v : out->vec) ok = CheckBounds(spec, v, n.where, path, sink) && ok;
-      return ok;
+      for (std::size_t k = 0; k < out->vec.size(); ++k) {
+        const bool element = n.IsSequence();
+        if (!CheckBounds(spec, out->vec[k], element ? n.items[k].where : n.where,
+                         element ? path + "[" + std::to_string(k) + "]" : path, sink))
+          return false;  // one report per value
+      }
+      return true;
     }
     case ParamType::kStruct: {
       if (!n.IsMap()) {
@@ -254,7 +258,7 @@ Params Validate(const Node& node, const ParamSchema& schema, const std::string& 
         v.where = node.where;
         if (v.type == ParamType::kPath) v.s = ResolvePath(v.s, node.where);
         params.Set(spec.name, v);
-      } else if (spec.type == ParamType::kStruct && !spec.optional) {
+      } else if (spec.type == ParamType::kStruct && !spec.optional && !spec.Required()) {
         // A struct whose fields all have defaults may be left out.
         Node empty = Node::Map(node.where);
         ParamValue v;
@@ -264,7 +268,7 @@ Params Validate(const Node& node, const ParamSchema& schema, const std::string& 
         v.type = ParamType::kMap;
         v.where = node.where;
         params.Set(spec.name, v);
-      } else if (!spec.optional) {
+      } else if (spec.Required()) {
         sink.Add(node.where, path,
                  "required " + spec.TypeString() + " is missing" +
                      (spec.unit.empty() ? "" : " (" + spec.unit + ")") +

@@ -57,9 +57,20 @@ ParamSpec& ParamSpec::Default(bool v) {
   return *this;
 }
 ParamSpec& ParamSpec::Default(int v) {
-  default_value = type == ParamType::kDouble ? ParamValue::Double(v) : ParamValue::Int(v);
-  if (type == ParamType::kVector) default_value = ParamValue::Vector({static_cast<double>(v)});
+  if (type == ParamType::kDouble || type == ParamType::kVector) return Default(static_cast<double>(v));
+  default_value = ParamValue::Int(v);
   return *this;
+}
+
+bool ParamSpec::Required() const {
+  if (default_value || optional) return false;
+  if (type == ParamType::kMap) return false;
+  if (type == ParamType::kStruct) {
+    for (const auto& f : fields->specs())
+      if (f.Required()) return true;
+    return false;
+  }
+  return true;
 }
 ParamSpec& ParamSpec::Default(double v) {
   default_value = ParamValue::Double(v);

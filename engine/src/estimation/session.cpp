@@ -48,10 +48,20 @@ Session::~Session() {
   source_.reset();
 }
 
-void Session::Setup() {
+void Session::Prepare() {
+  if (prepared_) return;
+  prepared_ = true;
   DiagnosticSink sink;
+  auto collect = [&](const ConfigError& e) {
+    for (const auto& d : e.diagnostics()) sink.Add(d);
+  };
   SourceSetup ss{pipeline_.data.params};
-  source_ = pipeline_.data.plugin->d().make_source(ss);
+  try {
+    source_ = pipeline_.data.plugin->d().make_source(ss);
+  } catch (const ConfigError& e) {
+    collect(e);
+    sink.ThrowIfAny();  // nothing else can be checked without the source
+  }
   std::map<std::string, TopicInfo> topics;
   for (const auto& t : source_->Topics()) topics[t.name] = t;
   std::vector<std::string> topic_names;
@@ -86,7 +96,11 @@ void Session::Setup() {
                      bc.motion->plugin->d().name + "' accepts " + Join(bc.motion->plugin->d().accepted_types));
       if (t) {
         MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params};
-        br.motion = bc.motion->plugin->d().make_motion(ms);
+        try {
+          br.motion = bc.motion->plugin->d().make_motion(ms);
+        } catch (const ConfigError& e) {
+          collect(e);
+        }
         routes_[t->name].push_back({Consumer::kMotion, static_cast<int>(b)});
       }
       br.motion_instance = static_cast<int>(stats_.size());
@@ -111,8 +125,6 @@ void Session::Setup() {
     fs.bodies = fc.bodies;
     for (const auto& b : fc.bodies) fs.body_ids.push_back(pipeline_.BodyIndex(b));
     fs.params = fc.params;
-    if (fc.bodies.empty())
-      sink.Add(fc.where, key, "expected body: <name> or between: [<name>, <name>]");
     if (!d.accepted_types.empty()) {
       if (fc.topic.empty()) {
         sink.Add(fc.where, key + ".topic", "plugin '" + d.name + "' needs a topic of type " + Join(d.accepted_types));
@@ -129,13 +141,12 @@ void Session::Setup() {
       fs.topic = t->name;
       fs.topic_type = t->type;
     }
-    if (!sink.empty()) continue;
     Instance inst;
     inst.cfg = &fc;
     try {
       inst.plugin = d.make_factor(fs);
     } catch (const ConfigError& e) {
-      for (const auto& dg : e.diagnostics()) sink.Add(dg);
+      collect(e);
       continue;
     }
     inst.loss = MakeLoss(fc.loss, fc.loss_scale);
@@ -155,7 +166,7 @@ void Session::Setup() {
 
 void Session::Run() {
   auto t0 = std::chrono::steady_clock::now();
-  Setup();
+  Prepare();
   initialised_.assign(bodies_.size(), 0);
   const Params& init = pipeline_.estimator.Struct("initialization");
   const bool incremental = init.String("mode") == "incremental";
@@ -172,7 +183,7 @@ void Session::Run() {
     previous = m->stamp;
     previous_origin = m->origin;
     ++report_.measurements;
-    CreateStatesUpTo(m->stamp, false);
+    CreateStatesUpTo(*m);
     Deliver(*m);
     if (incremental && m->stamp >= next_init_solve_) {
       if (next_init_solve_ == std::numeric_limits<Time>::min()) {
@@ -184,7 +195,7 @@ void Session::Run() {
     }
   }
   data_done_ = true;
-  CreateStatesUpTo(std::numeric_limits<Time>::max(), true);
+  CreateFinalStates();
   for (std::size_t i = 0; i < instances_.size(); ++i) {
     if (!instances_[i].plugin) continue;
     current_instance_ = static_cast<int>(i);
@@ -234,11 +245,27 @@ void Session::Deliver(const Measurement& m) {
   }
 }
 
-void Session::CreateStatesUpTo(Time t, bool final_pass) {
+void Session::CreateStatesUpTo(const Measurement& m) {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     BodyRuntime& br = bodies_[b];
     if (!br.started || br.period <= 0) continue;
-    while (br.next_stamp <= t && (!final_pass || br.next_stamp <= br.last_motion_stamp)) {
+    // A state needs the motion data before it: create states up to this
+    // measurement when it is the body's motion data, else only up to the
+    // motion data seen so far (so states never outrun an IMU outage or end).
+    const bool motion = br.cfg->motion && m.topic == br.cfg->motion->topic;
+    const Time horizon = motion ? m.stamp : br.last_motion_stamp;
+    while (br.next_stamp <= horizon) {
+      CreateState(static_cast<int>(b), br.next_stamp);
+      br.next_stamp += br.period;
+    }
+  }
+}
+
+void Session::CreateFinalStates() {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    BodyRuntime& br = bodies_[b];
+    if (!br.started || br.period <= 0) continue;
+    while (br.next_stamp <= br.last_motion_stamp) {
       CreateState(static_cast<int>(b), br.next_stamp);
       br.next_stamp += br.period;
     }

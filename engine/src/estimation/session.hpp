@@ -56,6 +56,10 @@ class Session final : public FactorContext {
   explicit Session(const Pipeline& pipeline);
   ~Session() override;
 
+  /// Creates the data source and every plugin and checks topics against the
+  /// pipeline (all problems at once, as ConfigError). Run() calls it.
+  void Prepare();
+
   /// Reads everything, builds the graph, solves. Throws kestrel::Error.
   void Run();
 
@@ -105,9 +109,12 @@ class Session final : public FactorContext {
     int index;
   };
 
-  void Setup();
+  bool prepared_ = false;
   void Deliver(const Measurement& m);
-  void CreateStatesUpTo(Time t, bool final_pass);
+  /// Creates the states due before measurement m is delivered.
+  void CreateStatesUpTo(const Measurement& m);
+  /// After the last measurement: states up to each body's last motion data.
+  void CreateFinalStates();
   void CreateState(int body, Time stamp);
   bool TryResolve(Request& r, bool final_pass);
   /// Initial values of every state not yet initialised (the first state from

@@ -39,11 +39,54 @@ json MetricsJson(const TrajectoryMetrics& m, bool position_only) {
 
 }  // namespace
 
+namespace {
+
+config::Node* NodeAt(config::Node& root, const std::string& key_path) {
+  config::Node* cur = &root;
+  std::size_t start = 0;
+  while (cur) {
+    const std::size_t dot = key_path.find('.', start);
+    cur = cur->Find(key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) return cur;
+    start = dot + 1;
+  }
+  return nullptr;
+}
+
+/// Writes every path parameter's absolute value into the tree, so that the
+/// resolved pipeline runs from wherever it is.
+void AbsolutePaths(config::Node& root, const Params& params) {
+  for (const auto& [name, v] : params.values()) {
+    if (v.type == ParamType::kPath) {
+      if (config::Node* n = NodeAt(root, params.KeyPath(name))) *n = config::Node::Scalar(v.s, n->where);
+      else if (config::Node* parent = NodeAt(root, params.key_path()); parent && parent->IsMap())
+        parent->Set(name, config::Node::Scalar(v.s, parent->where));  // a default, written out
+    } else if (v.type == ParamType::kStruct && v.sub) {
+      AbsolutePaths(root, *v.sub);
+    } else if (v.type == ParamType::kMap) {
+      for (const auto& [key, sub] : v.map) AbsolutePaths(root, *sub);
+    }
+  }
+}
+
+}  // namespace
+
 std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir) {
   EnsureDirectory(dir);
+  config::Node tree = pipeline.tree;
+  AbsolutePaths(tree, pipeline.data.params);
+  for (const auto& b : pipeline.bodies)
+    if (b.motion) AbsolutePaths(tree, b.motion->params);
+  for (const auto& f : pipeline.factors) AbsolutePaths(tree, f.params);
+  if (!pipeline.plugin_paths.empty()) {
+    config::Node list;
+    list.kind = config::Node::Kind::kSequence;
+    for (const auto& p : pipeline.plugin_paths) list.items.push_back(config::Node::Scalar(p, {}));
+    tree.Set("plugin_paths", list);
+  }
   std::string path = (fs::path(dir) / "pipeline.resolved.yaml").string();
-  WriteFileAtomically(path, "# resolved from " + pipeline.file + " (extends merged, --set applied)\n" +
-                                config::ToYaml(pipeline.tree));
+  WriteFileAtomically(path, "# resolved from " + pipeline.file +
+                                " (extends merged, --set applied, paths made absolute)\n" + config::ToYaml(tree));
   return path;
 }
 

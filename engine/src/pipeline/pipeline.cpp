@@ -44,7 +44,7 @@ ParamSchema EstimatorSchema() {
   s.Enum("type", {"batch"}, "batch: every state of the run in one sparse solve").Default("batch");
   s.Struct("solver", SolverSchema(), "Ceres solver options");
   s.Struct("initialization", InitializationSchema(), "how the states' initial values are found before the final solve");
-  s.Int("relinearize_rounds", "", "solves after which motion models may re-linearise (e.g. re-preintegrate IMU at new biases)").Default(3).Min(1);
+  s.Int("relinearize_rounds", "", "maximum number of final solves: after each, motion models may re-linearise (e.g. re-preintegrate IMU at new biases) and ask for another; 1 never re-linearises").Default(3).Min(1);
   s.Bool("covariance", "compute marginal covariances of every state (written to the state CSV and the summary)").Default(false);
   return s;
 }
@@ -218,6 +218,9 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
     sink.Add(st->where, path + ".states", "give either rate_hz or follow, not both");
   if (b->rate_hz <= 0 && b->follow.empty())
     sink.Add(st ? st->where : n.where, path + ".states", "expected rate_hz (Hz) or follow (a body name)");
+  if (!b->follow.empty() && b->motion)
+    sink.Add(st->where, path + ".states.follow",
+             "a body with a motion model places its own states (states: {rate_hz: ...}); follow is for bodies without one");
   if (b->rate_hz > 0 && !b->motion)
     sink.Add(st->where, path + ".states.rate_hz", "states at a fixed rate need a motion model (bodies." + e.key + ".motion); use follow instead");
   if (const Node* t = n.Find("truth")) {
@@ -269,7 +272,11 @@ void ParseFactor(const Node::Entry& e, const Pipeline& p, const PluginRegistry& 
       sink.Add(between->where, path + ".between", "expected a list of two body names, found " + between->Describe());
     } else {
       for (const auto& i : between->items) f->bodies.push_back(ScalarOr(&i, ""));
+      if (f->bodies[0] == f->bodies[1])
+        sink.Add(between->where, path + ".between", "expected two different bodies, found '" + f->bodies[0] + "' twice");
     }
+  } else {
+    sink.Add(n.where, path, "expected body: <name> or between: [<name>, <name>]");
   }
   for (const auto& b : f->bodies) {
     if (p.BodyIndex(b) < 0) {
@@ -284,7 +291,7 @@ void ParseFactor(const Node::Entry& e, const Pipeline& p, const PluginRegistry& 
   Params robust = config::Validate(rb ? *rb : empty, RobustSchema(), path + ".robust", sink);
   if (robust.Has("loss")) f->loss = robust.String("loss");
   if (robust.Has("scale")) f->loss_scale = robust.Double("scale");
-  if (const Node* g = n.Find("gate")) {
+  if (const Node* g = n.Find("gate"); g && !g->IsNull()) {
     Params gate = config::Validate(*g, GateSchema(), path + ".gate", sink);
     if (gate.Has("chi2")) f->gate_probability = gate.Double("chi2");
   }
@@ -294,7 +301,9 @@ void ParseFactor(const Node::Entry& e, const Pipeline& p, const PluginRegistry& 
       sink.Add(a->where, path + ".association", "expected exact or nearest, found " + a->Describe());
     f->nearest = v == "nearest";
   }
-  (void)ok;
+  if (ok && f->plugin->d().accepted_types.empty() && n.Find("topic"))
+    sink.Add(n.Find("topic")->where, path + ".topic",
+             "plugin '" + f->plugin->d().name + "' consumes no topic; remove topic");
 }
 
 }  // namespace

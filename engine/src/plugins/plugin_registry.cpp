@@ -56,6 +56,14 @@ const LoadedPlugin& PluginRegistry::Load(const std::string& file) {
     throw PluginError(file + ": wrong plugin API version: the plugin was built for API " +
                       std::to_string(got) + ", this engine supports API " +
                       std::to_string(kPluginApiVersion) + "; rebuild the plugin against this Kestrel");
+  if (!lib->has("kestrel_plugin_layout"))
+    throw PluginError(file + ": not a Kestrel plugin of API " + std::to_string(kPluginApiVersion) +
+                      " (no kestrel_plugin_layout symbol); rebuild the plugin against this Kestrel");
+  const std::uint64_t layout = lib->get_alias<std::uint64_t()>("kestrel_plugin_layout")();
+  if (layout != PluginLayoutFingerprint())
+    throw PluginError(file + ": built against different Kestrel headers (type layout fingerprint " +
+                      std::to_string(layout) + ", this engine " + std::to_string(PluginLayoutFingerprint()) +
+                      ") although both say API " + std::to_string(got) + "; rebuild the plugin against this Kestrel");
   auto describe = lib->get_alias<const PluginDescriptor&()>("kestrel_plugin_descriptor");
   const PluginDescriptor& d = describe();
   std::string problem;
