@@ -1,5 +1,5 @@
 // kestrel-uav-ugv-sim: writes a synthetic version of the study's data set
-// (PAPER.md): a UAV following a ground robot (UGV) ~2 m above its figure-of-eight
+// (docs/study.md): a UAV following a ground robot (UGV) ~2 m above its figure-of-eight
 // path, with hover segments (kestrel::testing::HoverScenario). Files (CSV, header
 // row, stamp column t in seconds on the data's own clock, starting at 100 s):
 //   uav_imu.csv            imu       200 Hz  specific force + angular rate, white noise,

@@ -1,4 +1,4 @@
-// Altimeter (../MATH.md). Height of the sensor above a flat reference level:
+// Altimeter (docs/math.md). Height of the sensor above a flat reference level:
 //   h = up . (p_W + R_WB l_B) - h0
 // elevation mode:     r = (h - z) / sigma
 // range-finder mode:  r = (h / c - z) / sigma, c = -up . (R_WB b_B), the cosine

@@ -1,4 +1,4 @@
-// Hover (zero velocity in the world frame, ../MATH.md): r = v_W / sigma_h,
+// Hover (zero velocity in the world frame, docs/math.md): r = v_W / sigma_h,
 // so that the cost is sum_k v_k^2 / sigma_k^2 (the study's ||v_i||^2 / sigma^2).
 #pragma once
 

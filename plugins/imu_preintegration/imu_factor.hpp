@@ -1,5 +1,5 @@
 // The IMU factor between two consecutive states of a body, and the bias
-// random-walk factor (MATH.md "IMU factor between i and j").
+// random-walk factor (docs/math.md "IMU factor between i and j").
 #pragma once
 
 #include <Eigen/Core>
@@ -24,7 +24,7 @@ namespace kestrel::imu {
 /// biases of state j (the bias random walk is BiasRandomWalkFactor).
 ///
 /// Degenerate covariance: an interval integrated in a single piece (both
-/// states within one IMU sample period) has a singular Sigma, since MATH.md's
+/// states within one IMU sample period) has a singular Sigma, since docs/math.md's
 /// discrete model draws one accelerometer noise for both dv and dp
 /// (dp = dt/2 * dv). When some component's variance conditional on the
 /// preceding ones is below 1e-9 of its marginal variance, the factor whitens
@@ -63,7 +63,7 @@ class ImuFactor final : public StateResidual {
 };
 
 /// Bias random walk between states (i, j) = (states[0], states[1]), dt seconds
-/// apart (MATH.md: b_j - b_i ~ N(0, sigma_b^2 dt I)). Residual (6):
+/// apart (docs/math.md: b_j - b_i ~ N(0, sigma_b^2 dt I)). Residual (6):
 ///   rows 0..2: (ba_j - ba_i) / (sigma_ba * sqrt(dt))
 ///   rows 3..5: (bg_j - bg_i) / (sigma_bg * sqrt(dt))
 /// sigma_ba in m/s^3/sqrt(Hz), sigma_bg in rad/s^2/sqrt(Hz); dt > 0 in s.

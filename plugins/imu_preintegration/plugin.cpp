@@ -26,7 +26,7 @@ kestrel::PluginDescriptor Describe() {
 
 - an IMU preintegration factor (Forster, Carlone, Dellaert, Scaramuzza, "On-Manifold
   Preintegration for Real-Time Visual-Inertial Odometry", T-RO 2017): residual
-  `[r_R, r_v, r_p]` of ../MATH.md, whitened by the preintegrated covariance propagated from
+  `[r_R, r_v, r_p]` of docs/math.md, whitened by the preintegrated covariance propagated from
   `noise.accel` and `noise.gyro`, with first-order bias correction;
 - a bias random-walk factor `(b_j - b_i) / (sigma_b * sqrt(dt_ij))`.
 

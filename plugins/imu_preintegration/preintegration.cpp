@@ -53,7 +53,7 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
   const Matrix3d a_x = Skew(a);
   const double dt2 = dt * dt;
 
-  // ---- Covariance, with the values before this sample (MATH.md) ----
+  // ---- Covariance, with the values before this sample (docs/math.md) ----
   //   A = [ dR^T 0 0 ; Mv I 0 ; Mp I*dt I ],  Mv = -dRij[a]x dt,  Mp = 0.5*dt*Mv.
   // Sigma' = A Sigma A^T + B_g Qg B_g^T + C_a Qa C_a^T, evaluated blockwise
   // (A is sparse; the dense product costs three times as much).
@@ -83,7 +83,7 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
     covariance_ = 0.5 * (N + N.transpose());  // keep it exactly symmetric
   }
 
-  // ---- Deltas and bias Jacobians, in MATH.md's order ----
+  // ---- Deltas and bias Jacobians, in docs/math.md's order ----
   const Vector3d dRa = dR_ * a;
   const Matrix3d dRax_JRbg = dR_ * a_x * J_R_bg_;
   dP_ += dV_ * dt + 0.5 * dRa * dt2;

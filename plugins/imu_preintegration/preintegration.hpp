@@ -3,7 +3,7 @@
 //
 // Reference: Forster, Carlone, Dellaert, Scaramuzza, "On-Manifold Preintegration
 // for Real-Time Visual-Inertial Odometry", IEEE T-RO 2017; conventions and
-// equations exactly as in MATH.md ("Preintegration from state i to j",
+// equations exactly as in docs/math.md ("Preintegration from state i to j",
 // "A state at a measurement's own time").
 //
 // Frames: W world (gravity g_W), B body = IMU frame. Measurements are body-frame
@@ -76,7 +76,7 @@ class Preintegration {
                  const Eigen::Vector3d& bg_bar);
 
   /// Adds one sample held over dt seconds, exactly in the update order and with
-  /// the covariance propagation of MATH.md. dt == 0 does nothing; dt must not be
+  /// the covariance propagation of docs/math.md. dt == 0 does nothing; dt must not be
   /// negative or non-finite (programmer error: aborts).
   void Integrate(const Eigen::Vector3d& a_m, const Eigen::Vector3d& w_m, double dt);
 
@@ -104,7 +104,7 @@ class Preintegration {
   Eigen::Vector3d CorrectedDeltaP(const Eigen::Vector3d& ba, const Eigen::Vector3d& bg) const;
 
   /// The state at the end of the integration from state x_i at its start
-  /// (MATH.md "A state at a measurement's own time", dt = dt_total()):
+  /// (docs/math.md "A state at a measurement's own time", dt = dt_total()):
   ///   R_j = R_i * dR * Exp(J_R_bg*dbg)
   ///   v_j = v_i + g_W*dt + R_i*(dV + J_v_ba*dba + J_v_bg*dbg)
   ///   p_j = p_i + v_i*dt + 0.5*g_W*dt^2 + R_i*(dP + J_p_ba*dba + J_p_bg*dbg)

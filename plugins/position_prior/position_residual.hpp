@@ -1,4 +1,4 @@
-// Position prior (../MATH.md).
+// Position prior (docs/math.md).
 // Absolute (1 state):  r = (p_W + R_WB l_B - z_W) / sigma, per axis: the
 //   study's LiDAR "GPS factor", a world-frame position of the body.
 // Relative (2 states, bodies a and b): the point l_B of body a measured from

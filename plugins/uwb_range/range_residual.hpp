@@ -1,4 +1,4 @@
-// UWB range (../MATH.md): r = (|p_a + R_a l_a - p_b - R_b l_b| - z) / sigma.
+// UWB range (docs/math.md): r = (|p_a + R_a l_a - p_b - R_b l_b| - z) / sigma.
 // Between two bodies (2 states), or from body a to a fixed anchor p_b (1 state).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Velocity prior (../MATH.md): world frame r = (v_W - z) / sigma, or body
+// Velocity prior (docs/math.md): world frame r = (v_W - z) / sigma, or body
 // frame r = (R_WB^T v_W - z) / sigma (visual odometry), per-axis sigmas.
 #pragma once
 

@@ -2,7 +2,7 @@
 // noise-free motion many times with white noise of the stated densities added
 // to every sample, and compare the sample covariance of the errors
 //   e = ( Log(dR_true^T dR_noisy), dV_noisy - dV_true, dP_noisy - dP_true )
-// with the covariance Preintegration propagates (MATH.md).
+// with the covariance Preintegration propagates (docs/math.md).
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>

@@ -326,7 +326,7 @@ TEST(Preintegration, BiasCorrectionErrorIsSecondOrder) {
   }
 }
 
-// The blockwise covariance update equals MATH.md's dense A Sigma A^T + B Qg B^T + C Qa C^T.
+// The blockwise covariance update equals docs/math.md's dense A Sigma A^T + B Qg B^T + C Qa C^T.
 TEST(Preintegration, CovarianceMatchesDenseRecursion) {
   const SmoothScenario s = SmoothScenario::Figure8();
   ImuNoise noise = Noise();
@@ -412,7 +412,7 @@ TEST(IntegrateSamples, StartsAtAStampAndHoldsTheLastSample) {
 // Splitting an interval at a sample stamp composes exactly:
 //   dR = dR1 dR2, dV = dV1 + dR1 dV2, dP = dP1 + dV1 dt2 + dR1 dP2.
 // Splitting inside a sample does not quite: each piece freezes dRij at its own
-// start (MATH.md's discretisation), so the second piece already sees the
+// start (docs/math.md's discretisation), so the second piece already sees the
 // rotation of the first; the difference is O(|w| |a| dt_sample^2).
 TEST(IntegrateSamples, ConsecutiveIntervalsComposeToTheWhole) {
   const std::vector<ImuSample> v = FourSamples();

@@ -8,7 +8,7 @@
 
 namespace kestrel {
 
-/// State of a body at one time (../MATH.md "Conventions").
+/// State of a body at one time (docs/math.md "Conventions").
 ///
 /// Tangent vector (15), ordering fixed for every Jacobian in Kestrel:
 ///   [ dphi (0..2) | dp (3..5) | dv (6..8) | dba (9..11) | dbg (12..14) ]

@@ -1,4 +1,4 @@
-// SO(3) maps used by every plugin (conventions of ../MATH.md: tangent
+// SO(3) maps used by every plugin (conventions of docs/math.md: tangent
 // perturbations on the right, R = R_bar * Exp(dphi)).
 #pragma once
 

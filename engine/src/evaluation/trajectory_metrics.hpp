@@ -1,4 +1,4 @@
-// Errors of an estimated trajectory against truth (../MATH.md "Metrics"),
+// Errors of an estimated trajectory against truth (docs/math.md "Metrics"),
 // evaluated at the estimate's state times inside the truth's time span.
 #pragma once
 

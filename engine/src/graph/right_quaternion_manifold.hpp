@@ -1,5 +1,5 @@
 // Eigen-ordered quaternion (x, y, z, w) with the tangent perturbation on the
-// right, q [+] d = q * Exp(d), matching NavState and ../MATH.md. (Ceres' own
+// right, q [+] d = q * Exp(d), matching NavState and docs/math.md. (Ceres' own
 // quaternion manifolds perturb on the left.)
 #pragma once
 

@@ -1,5 +1,5 @@
 // A UAV following a ground robot (UGV) with hover segments, with exact analytic
-// truth, for end-to-end tests of the study's factors (PAPER.md).
+// truth, for end-to-end tests of the study's factors (docs/study.md).
 #pragma once
 
 #include <Eigen/Core>
