@@ -225,10 +225,7 @@ NavState HoverScenario::UavState(double t) const {
 }
 
 Eigen::Matrix<double, 6, 1> HoverScenario::UavImu(double t, const Eigen::Vector3d& g_W) const {
-  Eigen::Matrix<double, 6, 1> m;
-  m.head<3>() = UavRotation(t).transpose() * (UavAcceleration(t) - g_W);
-  m.tail<3>() = UavBodyRate(t);
-  return m;
+  return IdealImu(UavRotation(t), UavAcceleration(t), UavBodyRate(t), g_W);
 }
 
 Eigen::Vector3d HoverScenario::UgvPosition(double t) const { return Path(t, 0); }

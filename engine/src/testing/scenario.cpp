@@ -91,11 +91,16 @@ NavState SmoothScenario::State(double t) const {
   return x;
 }
 
-Eigen::Matrix<double, 6, 1> SmoothScenario::Imu(double t, const Eigen::Vector3d& g_W) const {
+Eigen::Matrix<double, 6, 1> IdealImu(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& a_W,
+                                     const Eigen::Vector3d& w_B, const Eigen::Vector3d& g_W) {
   Eigen::Matrix<double, 6, 1> m;
-  m.head<3>() = Rotation(t).transpose() * (Acceleration(t) - g_W);
-  m.tail<3>() = BodyRate(t);
+  m.head<3>() = R_WB.transpose() * (a_W - g_W);
+  m.tail<3>() = w_B;
   return m;
+}
+
+Eigen::Matrix<double, 6, 1> SmoothScenario::Imu(double t, const Eigen::Vector3d& g_W) const {
+  return IdealImu(Rotation(t), Acceleration(t), BodyRate(t), g_W);
 }
 
 }  // namespace kestrel::testing

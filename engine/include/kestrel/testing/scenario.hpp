@@ -8,6 +8,11 @@
 
 namespace kestrel::testing {
 
+/// The noise-free IMU of docs/math.md: specific force a_m = R_WB^T (a_W - g_W)
+/// and angular rate w_m = w_B, as the 6-vector (ax ay az wx wy wz).
+Eigen::Matrix<double, 6, 1> IdealImu(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& a_W,
+                                     const Eigen::Vector3d& w_B, const Eigen::Vector3d& g_W);
+
 /// A smooth 3D trajectory: each position axis and each Euler angle
 /// (roll, pitch, yaw) is offset + sum of two sinusoids of time. Everything
 /// (pose, velocity, acceleration, body rates) is analytic.
