@@ -52,10 +52,20 @@ add_executable(kestrel_cli
   src/cli/run_command.cpp
   src/cli/plugins_command.cpp
   src/cli/schema_command.cpp
+  src/experiment/experiment_config.cpp
+  src/experiment/experiment_runner.cpp
+  src/experiment/experiment_tables.cpp
+  src/experiment/process_pool.cpp
 )
 set_target_properties(kestrel_cli PROPERTIES OUTPUT_NAME kestrel INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE KESTREL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT KESTREL_GIT_REVISION)
+  set(KESTREL_GIT_REVISION unknown)
+endif()
+target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSION}"
+  KESTREL_GIT_REVISION="${KESTREL_GIT_REVISION}" KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Boost::filesystem)
 
 set_target_properties(kestrel PROPERTIES EXPORT_NAME kestrel)
 install(TARGETS kestrel EXPORT KestrelTargets
@@ -63,3 +73,4 @@ install(TARGETS kestrel EXPORT KestrelTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS kestrel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/kestrel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/kestrel_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/kestrel OPTIONAL)

@@ -9,6 +9,10 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev binutils
   python3 python3-yaml python3-jsonschema
+  python3-matplotlib python3-numpy   # scripts/kestrel_figures.py (tests/sdk/figures_smoke.sh)
+  # optional rosbag data source (plugins/rosbag_source): librosbag_storage and ROS1 message headers
+  librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
+  libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev
 )
 missing=()
 for p in "${packages[@]}"; do

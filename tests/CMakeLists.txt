@@ -71,6 +71,7 @@ kestrel_test(e2e_tests
   e2e/gate_test.cpp
   e2e/study_factors_test.cpp
   e2e/robust_loss_test.cpp
+  e2e/experiment_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
 # The SDK: install, then build and test the out-of-tree examples against it.
@@ -82,3 +83,8 @@ set_tests_properties(sdk_out_of_tree_examples PROPERTIES TIMEOUT 900 RUN_SERIAL 
 add_test(NAME schema_validates_shipped_configs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_schema.sh $<TARGET_FILE:kestrel_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
+
+add_test(NAME figures_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/figures_smoke.sh $<TARGET_FILE:kestrel_cli> $<TARGET_FILE:kestrel_uav_ugv_sim>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures_work)
+set_tests_properties(figures_smoke PROPERTIES TIMEOUT 300)

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "experiment/experiment_runner.hpp"
 #include "kestrel/error.hpp"
 
 #ifndef KESTREL_VERSION
@@ -43,10 +44,18 @@ int main(int argc, char** argv) {
   schema_cmd->add_option("--pipeline", schema_pipeline, "also search this pipeline's plugin_paths");
   schema_cmd->add_option("-o,--output", schema_output, "file to write (default: standard output)");
 
+  kestrel::ExperimentOptions exp;
+  auto* exp_cmd = app.add_subcommand("experiment", "run an experiment: variants x seeds, tables and figures");
+  exp_cmd->add_option("experiment", exp.file, "experiment YAML file")->required();
+  exp_cmd->add_option("-j,--jobs", exp.parallel, "runs in parallel (default: the number of cores)");
+  exp_cmd->add_option("-o,--output", exp.output_dir, "output folder (default results/<name>)");
+  exp_cmd->add_flag("-q,--quiet", exp.quiet, "no progress bar");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
+    if (*exp_cmd) return kestrel::RunExperiment(exp);
     if (*schema_cmd) return kestrel::cli::WriteSchema(schema_pipeline, schema_output);
     if (*plug_cmd && !markdown_dir.empty()) return kestrel::cli::WritePluginMarkdown(markdown_dir);
     if (*plug_cmd) return kestrel::cli::ListPlugins(plugins_pipeline, describe);

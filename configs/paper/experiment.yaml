@@ -1,0 +1,37 @@
+# The study's eight measurement-update combinations (docs/study.md, Table II/III)
+# on the simulated UAV+UGV scenario, over several seeds (each seed simulates a
+# fresh realisation). Run: kestrel experiment configs/paper/experiment.yaml
+kestrel_experiment: 1
+name: paper
+description: IMU + LiDAR, + UWB, + altimeter, + hover (0.01, 0.05, 0.1 m/s), + velocity, + hover + velocity
+pipeline: ../study/uav_ugv.yaml
+scenario:
+  program: kestrel-uav-ugv-sim
+  args: []
+seeds: {count: 3, first: 1}
+metrics: {body: uav, frame: ned}
+figures: true
+variants:
+  imu_lidar:
+    description: IMU + LiDAR
+    set: {factors.uwb.enabled: false, factors.badger.enabled: false}
+  imu_lidar_uwb:
+    description: IMU + LiDAR + UWB
+  uwb_alt:
+    description: IMU + LiDAR + UWB + altimeter
+    set: {factors.altimeter.enabled: true}
+  uwb_alt_hover_0.01:
+    description: "... + hover (0.01 m/s)"
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.hover.sigma: 0.01}
+  uwb_alt_hover_0.05:
+    description: "... + hover (0.05 m/s)"
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.hover.sigma: 0.05}
+  uwb_alt_hover_0.1:
+    description: "... + hover (0.1 m/s)"
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.hover.sigma: 0.1}
+  uwb_alt_vel:
+    description: IMU + LiDAR + UWB + altimeter + velocity
+    set: {factors.altimeter.enabled: true, factors.velocity.enabled: true}
+  uwb_alt_vel_hover:
+    description: "... + hover (0.01 m/s) + velocity"
+    set: {factors.altimeter.enabled: true, factors.velocity.enabled: true, factors.hover.enabled: true, factors.hover.sigma: 0.01}

@@ -1,0 +1,42 @@
+// An experiment file (docs/experiments.md): a base pipeline, named variants
+// (overrides), a data set or a simulated scenario with seeds, and what to
+// report. Every run is `kestrel run` on a generated pipeline that extends the
+// base, so a run is reproducible on its own from its folder.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "config/config_node.hpp"
+
+namespace kestrel {
+
+struct ExperimentVariant {
+  std::string name;
+  std::string description;
+  config::Node overrides;  ///< a mapping merged over the base pipeline (nested, from dotted keys)
+};
+
+struct ExperimentConfig {
+  std::string file;
+  std::string name;
+  std::string pipeline;  ///< absolute path of the base pipeline
+  // Data: a fixed folder, or a simulator run once per seed.
+  std::string dataset_dir;              ///< absolute; "" when simulated
+  std::string simulator;                ///< program (absolute, or a name found next to kestrel or on PATH)
+  std::vector<std::string> simulator_args;
+  std::vector<long> seeds;              ///< {0} for a fixed data set
+  std::string data_key = "data.dir";    ///< the pipeline key that receives the data folder
+  std::vector<ExperimentVariant> variants;
+  std::string body = "uav";             ///< whose metrics are reported
+  std::string frame = "ned";            ///< axes of the tables: ned (N = y, E = x, D = -z of ENU) or enu
+  bool figures = true;
+};
+
+/// Reads and validates an experiment file; throws ConfigError with every problem.
+ExperimentConfig LoadExperiment(const std::string& file);
+
+/// Sets `value` at a dotted key path in `root`, creating mappings.
+void SetAtPath(config::Node& root, const std::string& key_path, const config::Node& value);
+
+}  // namespace kestrel

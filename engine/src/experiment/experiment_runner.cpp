@@ -1,0 +1,228 @@
+#include "experiment/experiment_runner.hpp"
+
+#include <unistd.h>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "experiment/experiment_config.hpp"
+#include "experiment/experiment_tables.hpp"
+#include "experiment/process_pool.hpp"
+#include "io/atomic_file.hpp"
+#include "plugins/plugin_registry.hpp"
+
+#ifndef KESTREL_VERSION
+#define KESTREL_VERSION "unknown"
+#endif
+#ifndef KESTREL_GIT_REVISION
+#define KESTREL_GIT_REVISION "unknown"
+#endif
+#ifndef KESTREL_SOURCE_DIR
+#define KESTREL_SOURCE_DIR ""
+#endif
+
+namespace kestrel {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string Executable() { return boost::dll::program_location().string(); }
+
+/// A program given by name: next to kestrel first, then on PATH.
+std::string FindProgram(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  fs::path next_to = fs::path(Executable()).parent_path() / name;
+  if (fs::exists(next_to)) return next_to.string();
+  if (const char* path = std::getenv("PATH")) {
+    std::string p = path;
+    std::size_t start = 0;
+    while (start <= p.size()) {
+      const std::size_t colon = p.find(':', start);
+      fs::path candidate = fs::path(p.substr(start, colon - start)) / name;
+      if (fs::exists(candidate)) return candidate.string();
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+  }
+  throw Error("program '" + name + "' not found next to " + Executable() + " or on PATH");
+}
+
+std::string FiguresScript() {
+  const fs::path exe = Executable();
+  for (const fs::path& p : {exe.parent_path().parent_path() / "share" / "kestrel" / "kestrel_figures.py",
+                            fs::path(KESTREL_SOURCE_DIR) / "scripts" / "kestrel_figures.py"})
+    if (!p.empty() && fs::exists(p)) return p.string();
+  return "";
+}
+
+json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv) {
+  json p;
+  p["engine_version"] = KESTREL_VERSION;
+  p["git_revision"] = KESTREL_GIT_REVISION;
+  p["kestrel"] = Executable();
+  p["experiment"] = fs::absolute(e.file).string();
+  p["command"] = argv;
+  try {
+    PluginRegistry registry;
+    registry.Scan(PluginRegistry::SearchPath({}));
+    for (const LoadedPlugin* lp : registry.All())
+      p["plugins"].push_back({{"name", lp->d().name}, {"version", lp->d().version}, {"file", lp->file}});
+  } catch (const Error& err) {
+    p["plugins_error"] = err.what();
+  }
+  return p;
+}
+
+}  // namespace
+
+int RunExperiment(const ExperimentOptions& o) {
+  const ExperimentConfig e = LoadExperiment(o.file);
+  const std::string out = fs::absolute(o.output_dir.empty() ? "results/" + e.name : o.output_dir).lexically_normal().string();
+  const int parallel = o.parallel > 0 ? o.parallel : std::max(1u, std::thread::hardware_concurrency());
+  EnsureDirectory(out);
+  {
+    std::ifstream in(o.file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    WriteFileAtomically(out + "/experiment.yaml", ss.str());
+  }
+  std::string order;
+  for (const auto& v : e.variants) order += v.name + "\n";
+  WriteFileAtomically(out + "/variants.txt", order);
+  const bool tty = isatty(STDERR_FILENO);
+  auto progress = [&](const char* what) {
+    return [&, what](const PoolProgress& p) {
+      if (o.quiet) return;
+      if (tty) std::cerr << "\r" << what << " " << ProgressLine(p) << std::flush;
+      else if (p.done == p.total || p.running == 0 || p.done > 0) std::cerr << what << " " << ProgressLine(p) << "\n";
+    };
+  };
+
+  // 1. Data: one simulated set per seed (skipped when complete).
+  std::vector<Job> sims;
+  std::vector<std::string> failures;
+  auto data_dir = [&](long seed) {
+    return e.dataset_dir.empty() ? out + "/data/seed_" + std::to_string(seed) : e.dataset_dir;
+  };
+  if (e.dataset_dir.empty()) {
+    const std::string program = FindProgram(e.simulator);
+    for (long seed : e.seeds) {
+      const std::string dir = data_dir(seed);
+      if (fs::exists(dir + "/.done")) continue;
+      EnsureDirectory(dir);
+      Job j;
+      j.name = "simulate seed " + std::to_string(seed);
+      j.argv = {program, "--seed", std::to_string(seed), "-o", dir};
+      j.argv.insert(j.argv.end(), e.simulator_args.begin(), e.simulator_args.end());
+      j.log_file = dir + "/simulate.log";
+      j.on_done = [dir, name = j.name, &failures](int code) {
+        if (code == 0) WriteFileAtomically(dir + "/.done", "");
+        else failures.push_back(name + " (exit " + std::to_string(code) + ", see " + dir + "/simulate.log)");
+      };
+      sims.push_back(std::move(j));
+    }
+    RunJobs(std::move(sims), parallel, progress("simulate"));
+    if (!o.quiet && tty) std::cerr << "\n";
+  }
+
+  // 2. Runs.
+  std::vector<Job> runs;
+  int skipped = 0;
+  const std::string kestrel = Executable();
+  for (const auto& v : e.variants)
+    for (long seed : e.seeds) {
+      const std::string dir = out + "/runs/" + v.name + "/seed_" + std::to_string(seed);
+      if (fs::exists(dir + "/.done") && fs::exists(dir + "/summary.json")) {
+        ++skipped;
+        continue;
+      }
+      if (!fs::exists(data_dir(seed) + "/.done") && e.dataset_dir.empty()) continue;  // its simulation failed
+      EnsureDirectory(dir);
+      config::Node run = v.overrides;
+      if (!run.IsMap()) run = config::Node::Map({});
+      run.Set("extends", config::Node::Scalar(e.pipeline, {}));
+      run.Set("name", config::Node::Scalar(e.name + "_" + v.name + "_seed" + std::to_string(seed), {}));
+      SetAtPath(run, e.data_key, config::Node::Scalar(data_dir(seed), {}));
+      WriteFileAtomically(dir + "/run.yaml", "# generated by kestrel experiment " + o.file + ": variant " + v.name +
+                                                 ", seed " + std::to_string(seed) + "\n" + config::ToYaml(run));
+      Job j;
+      j.name = v.name + "/seed_" + std::to_string(seed);
+      j.argv = {kestrel, "run", dir + "/run.yaml", "-q", "-o", dir};
+      j.log_file = dir + "/log.txt";
+      json prov = Provenance(e, j.argv);
+      auto start = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+      j.on_done = [dir, prov, start, name = j.name, &failures](int code) mutable {
+        prov["exit_code"] = code;
+        prov["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - *start).count();
+        WriteFileAtomically(dir + "/provenance.json", prov.dump(2) + "\n");
+        if (code == 0) WriteFileAtomically(dir + "/.done", "");
+        else failures.push_back(name + (code < 0 ? " crashed (signal " + std::to_string(-code) + ")" : " failed (exit " + std::to_string(code) + ")") + ", see " + dir + "/log.txt");
+      };
+      runs.push_back(std::move(j));
+    }
+  if (skipped) std::cerr << "resuming: " << skipped << " finished run(s) kept\n";
+  RunJobs(std::move(runs), parallel, progress("runs"));
+  if (!o.quiet && tty) std::cerr << "\n";
+
+  // 3. Metrics and tables from every run folder (old and new).
+  std::vector<RunMetrics> metrics;
+  std::vector<std::string> names;
+  for (const auto& v : e.variants) {
+    names.push_back(v.name);
+    for (long seed : e.seeds) {
+      const std::string dir = out + "/runs/" + v.name + "/seed_" + std::to_string(seed);
+      RunMetrics m = fs::exists(dir + "/.done") ? ReadRunMetrics(dir + "/summary.json", e.body, e.frame) : RunMetrics{};
+      m.variant = v.name;
+      m.seed = seed;
+      metrics.push_back(m);
+    }
+  }
+  WriteFileAtomically(out + "/metrics.csv", RunMetricsCsv(metrics, e.frame));
+  EnsureDirectory(out + "/tables");
+  std::string rms_md;
+  for (const char* which : {"rms", "max"}) {
+    const std::string title = std::string(which == std::string("rms") ? "RMS error" : "max error") +
+                              " (" + std::to_string(e.seeds.size()) + " seed" + (e.seeds.size() > 1 ? "s" : "") + ")";
+    TableSet t = MakeTables(metrics, names, which, e.frame, title);
+    WriteFileAtomically(out + "/tables/" + which + ".md", t.markdown);
+    WriteFileAtomically(out + "/tables/" + which + ".csv", t.csv);
+    WriteFileAtomically(out + "/tables/" + which + ".tex", t.latex);
+    if (which == std::string("rms")) rms_md = t.markdown;
+  }
+
+  // 4. Figures.
+  std::string figures_note;
+  if (e.figures) {
+    const std::string script = FiguresScript();
+    if (script.empty()) {
+      figures_note = "figures skipped: kestrel_figures.py not found";
+    } else {
+      Job j;
+      j.name = "figures";
+      j.argv = {"/usr/bin/python3", script, out, "--frame", e.frame};
+      j.log_file = out + "/figures.log";
+      int code = 0;
+      j.on_done = [&code](int c) { code = c; };
+      std::vector<Job> one;
+      one.push_back(std::move(j));
+      RunJobs(std::move(one), 1, nullptr);
+      figures_note = code == 0 ? "figures in " + out + "/figures" : "figures failed, see " + out + "/figures.log";
+    }
+  }
+
+  std::cout << rms_md << "\n";
+  std::cout << "tables in " << out << "/tables (md, csv, tex); per-run metrics in " << out << "/metrics.csv\n";
+  if (!figures_note.empty()) std::cout << figures_note << "\n";
+  for (const auto& f : failures) std::cerr << "failed: " << f << "\n";
+  return failures.empty() ? 0 : 3;
+}
+
+}  // namespace kestrel

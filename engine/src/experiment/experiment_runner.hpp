@@ -1,0 +1,31 @@
+// `kestrel experiment`: simulate each seed (when the experiment has a
+// scenario), run every variant on every seed in parallel processes, each in
+// its own folder with provenance, resume what an interrupted experiment left,
+// then write the tables (and figures).
+//
+// OUT/
+//   experiment.yaml                  a copy of the experiment file
+//   variants.txt                     variant order, one per line
+//   data/seed_<n>/                   simulated data (.done when complete)
+//   runs/<variant>/seed_<n>/         run.yaml (extends the base pipeline), kestrel's outputs,
+//                                    log.txt, provenance.json, .done when the run succeeded
+//   metrics.csv                      one row per run
+//   tables/{rms,max}.{md,csv,tex}
+//   figures/                         scripts/kestrel_figures.py (matplotlib), when enabled
+#pragma once
+
+#include <string>
+
+namespace kestrel {
+
+struct ExperimentOptions {
+  std::string file;
+  std::string output_dir;  ///< default results/<name>
+  int parallel = 0;        ///< 0: the number of cores
+  bool quiet = false;
+};
+
+/// Returns the process exit code: 0 when every run succeeded, 3 when some failed.
+int RunExperiment(const ExperimentOptions& options);
+
+}  // namespace kestrel

@@ -1,0 +1,139 @@
+#include "experiment/experiment_tables.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+namespace kestrel {
+using nlohmann::json;
+
+namespace {
+
+std::vector<std::string> Headers(const std::string& frame) {
+  if (frame == "ned") return {"N (m)", "E (m)", "D (m)", "3D (m)", "roll (rad)", "pitch (rad)", "yaw (rad)"};
+  return {"x (m)", "y (m)", "z (m)", "3D (m)", "roll (rad)", "pitch (rad)", "yaw (rad)"};
+}
+std::vector<std::string> Keys(const std::string& frame) {
+  if (frame == "ned") return {"N", "E", "D", "3D", "roll", "pitch", "yaw"};
+  return {"x", "y", "z", "3D", "roll", "pitch", "yaw"};
+}
+
+std::string Fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", v);
+  return b;
+}
+
+struct Cell {
+  double mean = 0, std = 0;
+  int n = 0;
+};
+
+std::string Escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '_' || c == '&' || c == '%' || c == '#') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+RunMetrics ReadRunMetrics(const std::string& path, const std::string& body, const std::string& frame) {
+  RunMetrics r;
+  std::ifstream in(path);
+  if (!in) return r;
+  json s;
+  try {
+    s = json::parse(in);
+  } catch (const json::exception&) {
+    return r;
+  }
+  if (!s.contains("bodies") || !s["bodies"].contains(body) || !s["bodies"][body].contains("metrics")) return r;
+  const json& m = s["bodies"][body]["metrics"];
+  if (!m.contains("position_m") || !m.contains("attitude_rad")) return r;
+  const json& p = m["position_m"];
+  const json& a = m["attitude_rad"];
+  const char* axes_ned[] = {"y", "x", "z"};
+  const char* axes_enu[] = {"x", "y", "z"};
+  const char** axes = frame == "ned" ? axes_ned : axes_enu;
+  const json* cols[kMetricColumns] = {&p[axes[0]], &p[axes[1]], &p[axes[2]], &p["3d"], &a["roll"], &a["pitch"], &a["yaw"]};
+  for (int i = 0; i < kMetricColumns; ++i) {
+    r.rms[i] = (*cols[i])["rms"];
+    r.max[i] = (*cols[i])["max"];
+  }
+  r.ok = true;
+  return r;
+}
+
+TableSet MakeTables(const std::vector<RunMetrics>& runs, const std::vector<std::string>& variants,
+                    const std::string& which, const std::string& frame, const std::string& title) {
+  const auto headers = Headers(frame);
+  const auto keys = Keys(frame);
+  TableSet t;
+  t.markdown = "| " + title + " | n |";
+  for (const auto& h : headers) t.markdown += " " + h + " |";
+  t.markdown += "\n|---|---|";
+  for (std::size_t i = 0; i < headers.size(); ++i) t.markdown += "---|";
+  t.markdown += "\n";
+  t.csv = "variant,n";
+  for (const auto& k : keys) t.csv += "," + k + "_mean," + k + "_std";
+  t.csv += "\n";
+  t.latex = "% " + title + " (mean, with the standard deviation over seeds in parentheses)\n"
+            "\\begin{tabular}{l" + std::string(kMetricColumns, 'r') + "}\n\\toprule\nMeasurement updates";
+  for (const auto& h : headers) t.latex += " & " + h;
+  t.latex += " \\\\\n\\midrule\n";
+  for (const auto& v : variants) {
+    Cell cells[kMetricColumns];
+    int n = 0;
+    for (const auto& r : runs)
+      if (r.ok && r.variant == v) ++n;
+    for (int i = 0; i < kMetricColumns; ++i) {
+      double sum = 0, sum2 = 0;
+      for (const auto& r : runs) {
+        if (!r.ok || r.variant != v) continue;
+        const double x = which == "max" ? r.max[i] : r.rms[i];
+        sum += x;
+        sum2 += x * x;
+      }
+      cells[i].n = n;
+      if (n > 0) cells[i].mean = sum / n;
+      if (n > 1) cells[i].std = std::sqrt(std::max(0.0, (sum2 - n * cells[i].mean * cells[i].mean) / (n - 1)));
+    }
+    t.markdown += "| " + v + " | " + std::to_string(n) + " |";
+    t.csv += v + "," + std::to_string(n);
+    t.latex += Escape(v);
+    for (int i = 0; i < kMetricColumns; ++i) {
+      const std::string mean = n ? Fmt(cells[i].mean) : "--";
+      const std::string sd = n > 1 ? Fmt(cells[i].std) : "";
+      t.markdown += " " + mean + (sd.empty() ? "" : " ± " + sd) + " |";
+      t.csv += "," + (n ? Fmt(cells[i].mean) : std::string()) + "," + sd;
+      t.latex += " & " + mean + (sd.empty() ? "" : " (" + sd + ")");
+    }
+    t.markdown += "\n";
+    t.csv += "\n";
+    t.latex += " \\\\\n";
+  }
+  t.latex += "\\bottomrule\n\\end{tabular}\n";
+  return t;
+}
+
+std::string RunMetricsCsv(const std::vector<RunMetrics>& runs, const std::string& frame) {
+  const auto keys = Keys(frame);
+  std::string csv = "variant,seed,status";
+  for (const auto& k : keys) csv += "," + k + "_rms";
+  for (const auto& k : keys) csv += "," + k + "_max";
+  csv += "\n";
+  for (const auto& r : runs) {
+    csv += r.variant + "," + std::to_string(r.seed) + "," + (r.ok ? "ok" : "failed");
+    for (double v : r.rms) csv += "," + (r.ok ? Fmt(v) : std::string());
+    for (double v : r.max) csv += "," + (r.ok ? Fmt(v) : std::string());
+    csv += "\n";
+  }
+  return csv;
+}
+
+}  // namespace kestrel

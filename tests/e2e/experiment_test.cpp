@@ -1,0 +1,101 @@
+// `kestrel experiment` end to end on a short simulated scenario: two
+// variants, two seeds; every table and figure file; a failing variant is
+// reported while the others finish; a killed experiment resumes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace kestrel {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Experiment(const std::string& extra_variant = "") {
+  return "kestrel_experiment: 1\n"
+         "name: small\n"
+         "pipeline: " + std::string(KESTREL_SOURCE_DIR) + "/configs/study/uav_ugv.yaml\n"
+         "scenario: {program: " + std::string(KESTREL_UAV_UGV_SIM_BIN) + ", args: [--duration, '30']}\n"
+         "seeds: [1, 2]\n"
+         "variants:\n"
+         "  lidar: {set: {factors.uwb.enabled: false, factors.badger.enabled: false}}\n"
+         "  uwb_alt_hover: {set: {factors.altimeter.enabled: true, factors.hover.enabled: true}}\n" + extra_variant;
+}
+
+int Lines(const std::string& path) {
+  std::istringstream in(test::ReadText(path));
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(Experiment, ProducesEveryTableAndFigure) {
+  test::TempDir dir;
+  test::WriteText(dir.File("exp.yaml"), Experiment());
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " experiment " + dir.File("exp.yaml") + " -j 2 -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| lidar | 2 |"), std::string::npos) << r.output;
+  for (const char* t : {"rms", "max"})
+    for (const char* ext : {"md", "csv", "tex"}) {
+      const std::string f = dir.File(std::string("out/tables/") + t + "." + ext);
+      ASSERT_TRUE(fs::exists(f)) << f;
+      EXPECT_NE(test::ReadText(f).find("uwb"), std::string::npos) << f;
+    }
+  EXPECT_NE(test::ReadText(dir.File("out/tables/rms.tex")).find("\\toprule"), std::string::npos);
+  EXPECT_EQ(Lines(dir.File("out/metrics.csv")), 5);  // header + 2 variants x 2 seeds
+  for (const char* v : {"lidar", "uwb_alt_hover"})
+    for (const char* s : {"seed_1", "seed_2"}) {
+      const std::string run = dir.File(std::string("out/runs/") + v + "/" + s);
+      for (const char* f : {"run.yaml", "summary.json", "provenance.json", "pipeline.resolved.yaml", ".done"})
+        EXPECT_TRUE(fs::exists(run + "/" + f)) << run << "/" << f;
+      EXPECT_NE(test::ReadText(run + "/provenance.json").find("\"git_revision\""), std::string::npos);
+    }
+  for (const char* fig : {"position_lidar", "attitude_lidar", "trajectory3d_lidar", "error_lidar",
+                          "position_uwb_alt_hover", "rms_per_variant"})
+    for (const char* ext : {".png", ".pdf"}) {
+      const std::string f = dir.File(std::string("out/figures/") + fig + ext);
+      ASSERT_TRUE(fs::exists(f)) << f << "\n" << r.output;
+      EXPECT_GT(fs::file_size(f), 1000u) << f;
+    }
+}
+
+TEST(Experiment, AFailingRunIsReportedAndTheOthersFinish) {
+  test::TempDir dir;
+  test::WriteText(dir.File("exp.yaml"), Experiment("  broken: {set: {factors.uwb.sigma: -1}}\n"));
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") + " -j 2 -o " + dir.File("out"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("failed: broken/seed_1 failed (exit 1)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| broken | 0 | -- |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| lidar | 2 |"), std::string::npos) << r.output;
+  EXPECT_NE(test::ReadText(dir.File("out/runs/broken/seed_1/log.txt")).find("factors.uwb.sigma"), std::string::npos);
+}
+
+TEST(Experiment, AKilledExperimentResumesSkippingFinishedRuns) {
+  test::TempDir dir;
+  test::WriteText(dir.File("exp.yaml"), Experiment());
+  const std::string cmd = std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") + " -j 1 -o " + dir.File("out");
+  // Killed (SIGKILL to its whole process group: no clean-up of any kind) as
+  // soon as its first run has finished.
+  const std::string first = dir.File("out/runs/lidar/seed_1/.done");
+  test::RunCommand("bash -c 'setsid " + cmd + " & pid=$!; for i in $(seq 600); do [ -e " + first +
+                   " ] && break; sleep 0.05; done; kill -9 -- -$pid; wait'");
+  int finished = 0;
+  for (const char* v : {"lidar", "uwb_alt_hover"})
+    for (const char* s : {"seed_1", "seed_2"})
+      finished += fs::exists(dir.File(std::string("out/runs/") + v + "/" + s + "/.done"));
+  ASSERT_GE(finished, 1);
+  ASSERT_LT(finished, 4) << "the experiment finished before it was killed";
+  auto r = test::RunCommand(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  if (finished > 0) EXPECT_NE(r.output.find("resuming: " + std::to_string(finished) + " finished run(s) kept"), std::string::npos) << r.output;
+  EXPECT_EQ(Lines(dir.File("out/metrics.csv")), 5);
+  EXPECT_EQ(test::ReadText(dir.File("out/metrics.csv")).find("failed"), std::string::npos);
+  auto again = test::RunCommand(cmd);
+  EXPECT_NE(again.output.find("resuming: 4 finished run(s) kept"), std::string::npos) << again.output;
+}
+
+}  // namespace
+}  // namespace kestrel
