@@ -16,9 +16,9 @@ include(GNUInstallDirs)
 # lib/kestrel/plugins/*.so. The engine finds its bundled plugins relative to
 # its own executable, so the same rule works in both.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 set(KESTREL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)
-set(KESTREL_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/lib/kestrel/plugins)
+set(KESTREL_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)

@@ -28,6 +28,10 @@ add_library(kestrel SHARED
   src/testing/hover_scenario.cpp
 )
 add_library(kestrel::kestrel ALIAS kestrel)
+# The bundled plugins are found at <exe>/../<libdir>/kestrel/plugins, in the
+# build tree and in the install tree alike.
+set_source_files_properties(src/plugins/plugin_registry.cpp PROPERTIES
+  COMPILE_DEFINITIONS KESTREL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 target_include_directories(kestrel
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -48,6 +48,10 @@ TEST(FlagSignal, IntervalsSettleAndStaleness) {
   h.Add(4 * s, true);
   EXPECT_FALSE(h.On(4 * s + s / 10));  // a new run settles again
   EXPECT_TRUE(h.On(4 * s + s / 2));
+  // A dropout longer than max_age ends the run: the next "on" settles again.
+  h.Add(10 * s, true);
+  EXPECT_FALSE(h.On(10 * s + s / 10));
+  EXPECT_TRUE(h.On(10 * s + s / 2));
 }
 
 }  // namespace

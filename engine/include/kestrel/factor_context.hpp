@@ -52,7 +52,8 @@ class FactorContext {
   /// the run summary). Measurements are never dropped silently.
   virtual void Skip(const Measurement& measurement, const std::string& reason) = 0;
 
-  /// Current estimate of a state (the initial guess before the first solve).
+  /// Current estimate of a state: while data is read, its guess or the
+  /// result of the last incremental-initialisation solve; after a solve, the solution.
   virtual NavState Estimate(const StateRef& state) const = 0;
 
   /// States of a body created so far, in time order.

@@ -26,7 +26,8 @@ class FactorPlugin {
   virtual ~FactorPlugin() = default;
 
   /// Called for every measurement of the instance's topic, in time order.
-  /// Every state of every body with a stamp <= measurement.stamp exists.
+  /// Every state of every body up to the measurement's stamp exists, as far
+  /// as that body's motion data has arrived (states never outrun it).
   virtual void OnMeasurement(const Measurement& measurement, FactorContext& ctx) = 0;
 
   /// Called after a state of any body is created (optional).

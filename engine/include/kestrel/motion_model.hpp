@@ -44,7 +44,8 @@ class MotionModel {
 
   /// A predictor from the state at t_a to time t (t_a <= t), linearised at
   /// `x_a_bar` (the current estimate of the state at t_a). Uses the
-  /// measurements delivered so far. nullptr when they do not cover [t_a, t].
+  /// measurements delivered so far. nullptr when there is no measurement at
+  /// or before t_a (the engine itself skips times past the motion data's end).
   virtual std::unique_ptr<StatePredictor> Predictor(Time t_a, Time t,
                                                     const NavState& x_a_bar) const = 0;
 

@@ -1,6 +1,6 @@
 // The plugin contract. A plugin is a shared library (a CMake MODULE built with
 // kestrel_add_plugin()) that the engine loads at run time with Boost.DLL. It
-// exports two symbols through KESTREL_PLUGIN(describe):
+// exports three symbols through KESTREL_PLUGIN(describe):
 //
 //   kestrel_plugin_api_version  int()                       read first, always
 //   kestrel_plugin_layout       std::uint64_t()             a fingerprint of the
@@ -56,19 +56,6 @@ enum class PluginRole { kFactor, kMotionModel, kDataSource };
 /// "factor", "motion_model", "data_source"
 const char* PluginRoleName(PluginRole role);
 
-/// A fingerprint of the sizes of the types that cross the plugin boundary.
-/// Compiled into both the engine and each plugin: a plugin built against
-/// other headers (a forgotten API version bump, a partial rebuild) is refused
-/// instead of crashing. Inline on purpose: it must be evaluated in each binary.
-inline std::uint64_t PluginLayoutFingerprint() {
-  const std::uint64_t sizes[] = {sizeof(Measurement), sizeof(MeasurementType), sizeof(ParamValue),
-                                 sizeof(ParamSpec),   sizeof(Params),          sizeof(NavState),
-                                 sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
-                                 sizeof(SourceSetup), sizeof(TopicInfo)};
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
-  for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
-  return h;
-}
 
 using FactorFactory = std::function<std::unique_ptr<FactorPlugin>(const FactorSetup&)>;
 using MotionFactory = std::function<std::unique_ptr<MotionModel>(const MotionSetup&)>;
@@ -90,6 +77,22 @@ struct PluginDescriptor {
   MotionFactory make_motion;
   SourceFactory make_source;
 };
+
+
+/// A fingerprint of the sizes of the types that cross the plugin boundary.
+/// Compiled into both the engine and each plugin: a plugin built against
+/// other headers (a forgotten API version bump, a partial rebuild) is refused
+/// instead of crashing. Inline on purpose: it must be evaluated in each binary.
+inline std::uint64_t PluginLayoutFingerprint() {
+  const std::uint64_t sizes[] = {sizeof(Measurement), sizeof(MeasurementType), sizeof(ParamValue),
+                                 sizeof(ParamSpec),   sizeof(Params),          sizeof(NavState),
+                                 sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
+                                 sizeof(SourceSetup), sizeof(TopicInfo),       sizeof(PluginDescriptor),
+                                 sizeof(Error),       sizeof(ConfigError),     sizeof(Diagnostic)};
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
+  for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
+  return h;
+}
 
 }  // namespace kestrel
 

@@ -31,10 +31,11 @@ int Run(const RunOptions& o) {
   PluginRegistry registry;  // outlives the session: plugin code stays loaded
   Pipeline p = LoadAndValidate(o, registry);
   std::string dir = o.output_dir.empty() ? p.output_dir : o.output_dir;
-  WriteResolvedPipeline(p, dir);
   std::vector<std::string> files;
   {
     Session session(p);
+    session.Prepare();             // set-up checks before anything is written
+    WriteResolvedPipeline(p, dir);  // before the run, so a failed run keeps it
     if (!o.quiet) spdlog::info("running pipeline '{}' ({})", p.name, o.pipeline);
     session.Run();
     files = WriteRunOutputs(session, dir);

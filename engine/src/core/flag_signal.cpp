@@ -3,7 +3,8 @@
 namespace kestrel {
 
 void FlagSignal::Add(Time stamp, bool on) {
-  if (on && (!have_ || !on_)) since_ = stamp;
+  const bool stale = have_ && stamp - last_ > max_age_;  // a dropout ends the run
+  if (on && (!have_ || !on_ || stale)) since_ = stamp;
   have_ = true;
   on_ = on;
   last_ = stamp;

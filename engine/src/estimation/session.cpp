@@ -345,6 +345,7 @@ void Session::InitialiseEstimates() {
         if (br.cfg->position_only) x0.q_WB.setIdentity(), x0.v_W.setZero();
       }
       graph_.Set(states[0].ref, x0);
+      bodies_[b].initial_value = x0;  // the first-state prior is centred here
       done = 1;
     }
     for (std::size_t k = done; k < states.size(); ++k) {
@@ -411,7 +412,7 @@ void Session::AddFirstStatePriors() {
     current_instance_ = static_cast<int>(stats_.size());
     stats_.push_back({bc.name + ".prior", "(engine)", "prior"});
     instances_.push_back({});
-    AddOn({states[0].ref}, std::make_unique<StatePrior>(graph_.Get(states[0].ref), sig), nullptr);
+    AddOn({states[0].ref}, std::make_unique<StatePrior>(bodies_[b].initial_value, sig), nullptr);
   }
 }
 
@@ -455,6 +456,12 @@ bool Session::TryResolve(Request& r, bool final_pass) {
       // Exact: predict the state at the measurement's time from the one before.
       if (is_last && final_pass && period > 0 && r.stamp - si.stamp > period) {
         ++st.skipped["after the last state of " + br.cfg->name];
+        return true;
+      }
+      // Motion data must reach the measurement: not past the IMU's end, not
+      // across an outage (a gap longer than a state period).
+      if (r.stamp - br.last_motion_stamp > period || r.stamp - si.stamp > 2 * period) {
+        ++st.skipped["no motion data at the measurement time of " + br.cfg->name];
         return true;
       }
       auto pred = br.motion->Predictor(si.stamp, r.stamp, graph_.Get(si.ref));

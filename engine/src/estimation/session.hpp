@@ -3,9 +3,9 @@
 // the states at its own time, sets initial values, solves, and reports.
 //
 // Event order (also what a future fixed-lag estimator relies on): before a
-// measurement with stamp t is delivered, every state with stamp <= t exists,
-// and each new state's motion factors were added from the motion
-// measurements with stamps < the state's stamp.
+// measurement with stamp t is delivered, every state with stamp <= t exists
+// whose body's motion data has reached it, and each new state's motion
+// factors were added from the motion measurements with stamps < the state's stamp.
 #pragma once
 
 #include <ceres/loss_function.h>
@@ -89,6 +89,7 @@ class Session final : public FactorContext {
     Time last_motion_stamp = 0;
     TruthTrack truth;
     std::vector<int> followers;
+    NavState initial_value;  ///< of the first state, before any solve
   };
   struct Instance {
     const FactorConfig* cfg = nullptr;

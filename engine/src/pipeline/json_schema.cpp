@@ -138,6 +138,21 @@ json Root(const PluginRegistry& registry, bool strict) {
   return root;
 }
 
+/// A null value means "not given" (defaults apply; in an extends overlay it
+/// removes the key): every property accepts null. In the partial variant
+/// (files with extends:) a plugin section may carry parameters without
+/// repeating `plugin:`, so unknown keys cannot be told from parameters there.
+void Relax(json& j, bool partial) {
+  if (j.is_object()) {
+    if (partial) j.erase("unevaluatedProperties");
+    for (auto& [key, value] : j.items()) Relax(value, partial);
+    if (j.contains("properties") && j["properties"].is_object())
+      for (auto& [name, sub] : j["properties"].items()) sub = json{{"anyOf", json::array({sub, {{"type", "null"}}})}};
+  } else if (j.is_array()) {
+    for (auto& v : j) Relax(v, partial);
+  }
+}
+
 }  // namespace
 
 json ParamsJsonSchema(const ParamSchema& schema, bool strict) {
@@ -153,7 +168,10 @@ json PipelineJsonSchema(const PluginRegistry& registry) {
   j["$schema"] = "https://json-schema.org/draft/2020-12/schema";
   j["$id"] = "https://kestrel.invalid/pipeline-v1.schema.json";
   j["title"] = "Kestrel pipeline (DSL v1)";
-  j["$defs"] = {{"pipeline", Root(registry, true)}, {"partial", Root(registry, false)}};
+  json strict = Root(registry, true), partial = Root(registry, false);
+  Relax(strict, false);
+  Relax(partial, true);
+  j["$defs"] = {{"pipeline", strict}, {"partial", partial}};
   j["if"] = {{"required", {"extends"}}};
   j["then"] = {{"$ref", "#/$defs/partial"}};
   j["else"] = {{"$ref", "#/$defs/pipeline"}};

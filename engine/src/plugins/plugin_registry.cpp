@@ -20,7 +20,7 @@ const char* PluginRoleName(PluginRole role) {
 
 std::string PluginRegistry::BundledPluginDir() {
   fs::path exe = boost::dll::program_location().string();
-  return (exe.parent_path().parent_path() / "lib" / "kestrel" / "plugins").lexically_normal().string();
+  return (exe.parent_path().parent_path() / KESTREL_LIBDIR / "kestrel" / "plugins").lexically_normal().string();
 }
 
 std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& pipeline_paths) {
