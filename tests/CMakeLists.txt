@@ -51,6 +51,23 @@ kestrel_test(plugin_tests
   ${PLUGIN_DIR}/velocity/velocity_residual.cpp
   INCLUDES ${PLUGIN_DIR})
 
+# The rosbag data source (optional: only when plugins/rosbag_source was built).
+if(TARGET rosbag_source)
+  # The real bag of the regression test (robot_localization's test1.bag); skipped when absent.
+  # shared/ sits beside the repository (on developer machines and in CI).
+  find_file(KESTREL_ROSBAG_TEST1_BAG test1.bag
+    PATHS ${PROJECT_SOURCE_DIR}/../shared/data/robot-localization-test1-bag/test
+          /work/shared/data/robot-localization-test1-bag/test
+    NO_DEFAULT_PATH DOC "robot_localization test1.bag, for the rosbag data source tests")
+  kestrel_test(rosbag_tests
+    plugins/rosbag_source_test.cpp
+    LIBS kestrel_rosbag_deps
+    INCLUDES ${PLUGIN_DIR})
+  add_dependencies(rosbag_tests rosbag_source)
+  target_compile_definitions(rosbag_tests PRIVATE
+    KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}")
+endif()
+
 kestrel_test(imu_preintegration_tests
   imu_preintegration/preintegration_test.cpp
   imu_preintegration/imu_factor_test.cpp

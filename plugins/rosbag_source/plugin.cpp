@@ -1,0 +1,97 @@
+#include "kestrel/plugin.hpp"
+#include "ros_messages.hpp"
+#include "rosbag_source.hpp"
+
+namespace {
+
+kestrel::PluginDescriptor Describe() {
+  kestrel::PluginDescriptor d;
+  d.name = "rosbag";
+  d.version = "1.0.0";
+  d.role = kestrel::PluginRole::kDataSource;
+  d.summary = "selected topics of a ROS1 bag (librosbag_storage), converted by message type, in stamp order";
+  d.description = R"(Reads a ROS1 bag (format 2.0, any compression rosbag supports) and delivers the configured
+topics as Kestrel measurements, merged in nondecreasing stamp order.
+
+```yaml
+data:
+  source: rosbag
+  file: test1.bag                 # relative to the pipeline file
+  stamp: header                   # header (default) or receive
+  reorder_window_s: 0.5
+  topics:
+    /imu/data: {type: imu}
+    /husky_velocity_controller/odom: {type: velocity}     # field twist.twist.linear (body frame)
+    /odom_position: {type: position, field: pose.pose.position, frame_id: odom}
+```
+
+**Type mapping.** Each topic's ROS type is read from the bag; `type:` chooses the Kestrel
+measurement type, `field:` the message field where a type offers several (default: the one
+listed first). Anything else is a configuration error that says what the topic's ROS type can
+produce.
+
+)" + kestrel::rosbag_source::ConversionTableMarkdown() +
+                  R"(
+`sensor_msgs/NavSatFix` is refused: a fix is geodetic (latitude, longitude, altitude) and
+Kestrel positions are metres in a local frame; convert fixes to a local frame (e.g. ENU about a
+chosen origin, as `geometry_msgs/PointStamped`) before recording or in a preprocessing step.
+
+**Frames.** Values are passed on as they are in the message: no transforms are applied.
+Positions and poses are taken to be in the pipeline's world frame (their `header.frame_id`);
+an IMU is in its own frame; `nav_msgs/Odometry` velocity is `twist.twist.linear`, which ROS
+defines in the **child frame** (`child_frame_id`, the body), so consume it with
+`frame: body`. `frame_id:` (optional, per topic) makes every message's `header.frame_id`
+(`child_frame_id` for Odometry velocity) be checked against the given name (a leading `/` is
+ignored). Quaternions are `x y z w` (Hamilton), as in ROS and Kestrel's `pose`; they must be unit
+(within 1e-3).
+
+**Covariance.** Where the message carries one (ROS convention: element 0 = -1 means "not
+given", all zeros "unknown", both leave `Measurement::covariance` empty), it is copied as the
+table says. For `pose` it is the message's 6x6 over (position, rotation vector), not over the
+seven values.
+
+**Stamps.** `stamp: header` (default; per topic `stamp:` overrides) uses `header.stamp`,
+`stamp: receive` the time the bag recorded the message. Types without a header (`std_msgs/*`)
+always use the receive time. ROS time (`sec`, `nsec`) becomes integer nanoseconds exactly. A
+header stamp of 0 (not set by the publisher) is an error. Within a topic, stamps must increase.
+
+**Order.** A bag is ordered by receive time, so header stamps of different topics can be out of
+order. Messages are buffered and released in stamp order once the newest stamp read is
+`reorder_window_s` past them. Equal stamps are delivered in topic name order, then bag order
+(a bag does not define the order of equal receive times, and the engine's result can depend
+on it; the csv source orders ties the same way). A message whose stamp is earlier
+than one already delivered (more than the window late) is an error naming its topic and index;
+raise `reorder_window_s`. Memory is bounded by the messages within one window.
+
+**Errors** name the bag file, the topic and the message index (0-based within the topic; the
+same index is in each measurement's origin, `<file>:<topic>#<index>`): a missing file, a file
+that is not a bag or is truncated or unindexed (rosbag's message is included), a configured
+topic not in the bag (the bag's topics, types and message counts are listed), an unsupported
+ROS type or Kestrel type, a message definition (md5sum) other than this build's, NaN or Inf in
+a value or covariance, a message that does not decode, a configured topic with no messages.)";
+  std::vector<std::string> types;
+  for (const auto& t : kestrel::MeasurementTypes()) types.push_back(t.name);
+  std::vector<std::string> fields;
+  for (const auto& c : kestrel::rosbag_source::Conversions()) fields.push_back(c.field);
+  kestrel::ParamSchema topic;
+  topic.Enum("type", types, "Kestrel measurement type to produce (see the type mapping)");
+  topic.String("field", "message field to read where the ROS type offers several for `type` (default: the first listed)")
+      .Optional();
+  topic.Enum("stamp", {"header", "receive"}, "this topic's stamp (default: the source's `stamp`)").Optional();
+  topic.String("frame_id", "if set, every message's frame id must be this").Optional();
+  d.schema.Path("file", "the ROS1 bag (relative to the pipeline file)");
+  d.schema.Enum("stamp", {"header", "receive"}, "header.stamp of each message, or the bag's receive time")
+      .Default("header");
+  d.schema.Double("reorder_window_s", "s", "how far header stamps may run behind the newest stamp read")
+      .Default(0.5)
+      .Min(0);
+  d.schema.Map("topics", topic, "topic name -> {type, field, stamp, frame_id}");
+  d.make_source = [](const kestrel::SourceSetup& s) {
+    return std::make_unique<kestrel::rosbag_source::RosbagSource>(s);
+  };
+  return d;
+}
+
+}  // namespace
+
+KESTREL_PLUGIN(Describe)

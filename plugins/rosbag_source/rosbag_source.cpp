@@ -1,0 +1,281 @@
+#include "rosbag_source.hpp"
+
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <rosbag/view.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <queue>
+#include <set>
+
+#include "kestrel/error.hpp"
+#include "ros_messages.hpp"
+
+namespace kestrel::rosbag_source {
+
+namespace {
+
+std::string Join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+std::string StripSlash(const std::string& s) { return !s.empty() && s[0] == '/' ? s.substr(1) : s; }
+
+// Equal stamps are delivered in topic name order (as the csv source does: the engine's result
+// may depend on the order of equal stamps, and a bag's order of equal receive times is not
+// defined), then in bag order.
+struct Pending {
+  Measurement m;
+  int rank = 0;           ///< the topic's position in name order
+  std::uint64_t seq = 0;  ///< bag order
+};
+struct Later {
+  bool operator()(const Pending& a, const Pending& b) const {
+    if (a.m.stamp != b.m.stamp) return a.m.stamp > b.m.stamp;
+    if (a.rank != b.rank) return a.rank > b.rank;
+    return a.seq > b.seq;
+  }
+};
+
+}  // namespace
+
+struct RosbagSource::Impl {
+  struct Topic {
+    std::string name;
+    int rank = 0;  ///< position in name order
+    const Conversion* conv = nullptr;
+    bool use_header = true;
+    std::string frame_id;  ///< expected header.frame_id ("" = not checked)
+    long index = -1;       ///< index of the last message read, 0-based within the topic
+    std::optional<Time> last;
+  };
+
+  std::string path;
+  Time window = 0;
+  rosbag::Bag bag;
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+  bool started = false, exhausted = false;
+  std::map<std::string, Topic> topics;
+  std::priority_queue<Pending, std::vector<Pending>, Later> heap;
+  std::optional<Time> newest;         ///< newest stamp read so far
+  std::optional<Time> last_released;  ///< stamp of the last delivered measurement
+  std::string last_released_topic;
+  std::uint64_t seq = 0;
+  long read = 0;  ///< messages read from the bag (all topics)
+
+  [[noreturn]] void Fail(const Topic& t, const std::string& what) const {
+    throw DataError(path + ": topic '" + t.name + "' message " + std::to_string(t.index) + ": " + what);
+  }
+
+  /// Reads and converts the next bag message; false at the end of the bag.
+  bool ReadOne() {
+    try {
+      if (!started) {
+        it = view->begin();
+        started = true;
+      } else {
+        ++it;
+      }
+      if (it == view->end()) return false;
+    } catch (const std::exception& e) {
+      throw DataError(path + ": cannot read the bag after " + std::to_string(read) + " messages: " + e.what());
+    }
+    ++read;
+    const rosbag::MessageInstance& mi = *it;
+    auto found = topics.find(mi.getTopic());
+    if (found == topics.end()) return true;  // the query selects configured topics only
+    Topic& t = found->second;
+    ++t.index;
+    if (mi.getDataType() != t.conv->ros_type)
+      Fail(t, "message type is " + mi.getDataType() + ", the topic was configured as " + t.conv->ros_type);
+    Decoded d;
+    try {
+      d = t.conv->decode(mi);
+    } catch (const std::exception& e) {
+      Fail(t, std::string("cannot decode the ") + t.conv->ros_type + " message: " + e.what());
+    }
+    Measurement m;
+    m.topic = t.name;
+    m.type = t.conv->kestrel_type;
+    m.values = std::move(d.values);
+    m.covariance = std::move(d.covariance);
+    m.label = std::move(d.label);
+    m.origin = path + ":" + t.name + "#" + std::to_string(t.index);
+    const ros::Time& rt = mi.getTime();
+    if (t.use_header && d.header_stamp) {
+      if (*d.header_stamp == 0) Fail(t, "header.stamp is 0 (not set by the publisher); use `stamp: receive` for this topic");
+      m.stamp = *d.header_stamp;
+    } else {
+      m.stamp = FromRosTime(rt.sec, rt.nsec);
+    }
+    for (Eigen::Index k = 0; k < m.values.size(); ++k)
+      if (!std::isfinite(m.values[k])) {
+        const auto* mt = FindMeasurementType(m.type);
+        Fail(t, "field " + mt->fields[static_cast<std::size_t>(k)] + " (" + t.conv->field + ") is " +
+                    std::to_string(m.values[k]) + " (NaN/Inf not allowed)");
+      }
+    if (m.covariance && !m.covariance->allFinite()) Fail(t, "the covariance has NaN/Inf entries");
+    if (m.type == "pose") {
+      const double n = m.values.tail<4>().norm();
+      if (std::abs(n - 1.0) > 1e-3)
+        Fail(t, "orientation is not a unit quaternion (norm " + std::to_string(n) + ")");
+    }
+    if (!t.frame_id.empty() && StripSlash(d.frame_id) != StripSlash(t.frame_id))
+      Fail(t, std::string(t.conv->kestrel_type == "velocity" && t.conv->ros_type == "nav_msgs/Odometry"
+                              ? "child_frame_id"
+                              : "header.frame_id") +
+                  " is '" + d.frame_id + "', expected '" + t.frame_id + "' (frame_id:)");
+    if (t.last && m.stamp <= *t.last)
+      Fail(t, "stamp " + FormatSeconds(m.stamp) + " is not after the previous message's of this topic (" +
+                  FormatSeconds(*t.last) + " s): stamps of a topic must increase");
+    t.last = m.stamp;
+    if (last_released && m.stamp < *last_released)
+      Fail(t, "stamp " + FormatSeconds(m.stamp) + " s arrives after a measurement of " + last_released_topic +
+                  " at " + FormatSeconds(*last_released) + " s was delivered: it is more than reorder_window_s = " +
+                  FormatSeconds(window) + " s behind the newest stamp read (" + FormatSeconds(*newest) +
+                  " s); increase reorder_window_s");
+    if (!newest || m.stamp > *newest) newest = m.stamp;
+    heap.push({std::move(m), t.rank, seq++});
+    return true;
+  }
+};
+
+RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Impl>()) {
+  const Params& p = setup.params;
+  Impl& I = *impl_;
+  const std::filesystem::path file = std::filesystem::path(p.String("file")).lexically_normal();
+  I.path = file.string();
+  I.window = FromSeconds(p.Double("reorder_window_s"));
+  const auto& cfg = p.Map("topics");
+  if (cfg.empty()) p.Fail("topics", "expected at least one topic: {<topic>: {type: <kestrel type>}}");
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) p.Fail("file", "file not found: " + I.path);
+  if (!std::filesystem::is_regular_file(file, ec)) p.Fail("file", "not a file: " + I.path);
+  try {
+    I.bag.open(I.path, rosbag::bagmode::Read);
+  } catch (const std::exception& e) {
+    throw DataError(I.path + ": not a readable ROS bag (truncated, unindexed or not a bag): " + e.what());
+  }
+
+  // What the bag holds: topic -> ROS types (and md5sums), message counts.
+  std::map<std::string, std::set<std::pair<std::string, std::string>>> in_bag;
+  std::map<std::string, std::size_t> counts;
+  try {
+    rosbag::View all(I.bag);
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) in_bag[c->topic].insert({c->datatype, c->md5sum});
+    for (const auto& [topic, types] : in_bag) counts[topic] = rosbag::View(I.bag, rosbag::TopicQuery(topic)).size();
+  } catch (const std::exception& e) {
+    throw DataError(I.path + ": cannot read the bag's index: " + e.what());
+  }
+  auto listing = [&] {
+    std::vector<std::string> v;
+    for (const auto& [topic, types] : in_bag) {
+      std::vector<std::string> names;
+      for (const auto& t : types) names.push_back(t.first);
+      v.push_back(topic + " (" + Join(names, " / ") + ", " + std::to_string(counts[topic]) + " messages)");
+    }
+    return v.empty() ? std::string("none") : Join(v);
+  };
+
+  DiagnosticSink sink;
+  const bool header_default = p.String("stamp") == "header";
+  std::vector<std::string> selected;
+  for (const auto& [name, tp] : cfg) {
+    const std::string& ktype = tp->String("type");
+    auto b = in_bag.find(name);
+    if (b == in_bag.end()) {
+      sink.Add(tp->where(), tp->key_path(),
+               "topic '" + name + "' is not in " + I.path + "; the bag has: " + listing());
+      continue;
+    }
+    if (b->second.size() != 1) {
+      std::vector<std::string> names;
+      for (const auto& t : b->second) names.push_back(t.first + " (md5 " + t.second + ")");
+      sink.Add(tp->where(), tp->key_path(),
+               "topic '" + name + "' in " + I.path + " has several message types: " + Join(names));
+      continue;
+    }
+    const std::string& ros_type = b->second.begin()->first;
+    const std::string& md5 = b->second.begin()->second;
+    const std::string field = tp->Has("field") ? tp->String("field") : "";
+    const std::string where = "topic '" + name + "' in " + I.path + " is " + ros_type;
+    if (const std::string why = RefusedReason(ros_type); !why.empty()) {
+      sink.Add(tp->Where("type"), tp->KeyPath("type"), where + ", which cannot produce " + ktype + ": " + why);
+      continue;
+    }
+    const std::vector<std::string> can = ProducibleTypes(ros_type);
+    if (can.empty()) {
+      sink.Add(tp->Where("type"), tp->KeyPath("type"),
+               where + ", which this source does not read; supported ROS types: " + Join(SupportedRosTypes()));
+      continue;
+    }
+    const Conversion* conv = FindConversion(ros_type, ktype, "");
+    if (!conv) {
+      sink.Add(tp->Where("type"), tp->KeyPath("type"),
+               where + ", which cannot produce " + ktype + "; it can produce: " + Join(can));
+      continue;
+    }
+    if (!field.empty()) {
+      conv = FindConversion(ros_type, ktype, field);
+      if (!conv) {
+        sink.Add(tp->Where("field"), tp->KeyPath("field"),
+                 where + ": no field '" + field + "' for type " + ktype + "; fields: " + Join(FieldsFor(ros_type, ktype)));
+        continue;
+      }
+    }
+    if (md5 != "*" && md5 != conv->md5sum()) {
+      sink.Add(tp->where(), tp->key_path(),
+               where + " with md5sum " + md5 + ", but this build's " + ros_type + " definition has md5sum " +
+                   conv->md5sum() + " (a different message definition)");
+      continue;
+    }
+    Impl::Topic t;
+    t.name = name;
+    t.rank = static_cast<int>(I.topics.size());  // cfg is a std::map: name order
+    t.conv = conv;
+    t.use_header = conv->has_header && (tp->Has("stamp") ? tp->String("stamp") == "header" : header_default);
+    if (tp->Has("frame_id")) {
+      if (!conv->has_header)
+        sink.Add(tp->Where("frame_id"), tp->KeyPath("frame_id"), ros_type + " has no header (no frame_id to check)");
+      t.frame_id = tp->String("frame_id");
+    }
+    I.topics[name] = t;
+    selected.push_back(name);
+    topics_.push_back({name, ktype, I.path});
+  }
+  sink.ThrowIfAny();
+  try {
+    I.view = std::make_unique<rosbag::View>(I.bag, rosbag::TopicQuery(selected));
+  } catch (const std::exception& e) {
+    throw DataError(I.path + ": cannot read the bag's index: " + e.what());
+  }
+}
+
+RosbagSource::~RosbagSource() = default;
+
+std::optional<Measurement> RosbagSource::Next() {
+  Impl& I = *impl_;
+  while (true) {
+    // Strictly older than the window: equal stamps are all read before any is released.
+    if (!I.heap.empty() && (I.exhausted || I.heap.top().m.stamp < *I.newest - I.window)) {
+      Measurement m = std::move(const_cast<Pending&>(I.heap.top()).m);
+      I.heap.pop();
+      I.last_released = m.stamp;
+      I.last_released_topic = m.topic;
+      return m;
+    }
+    if (I.exhausted) return std::nullopt;
+    if (!I.ReadOne()) {
+      I.exhausted = true;
+      for (const auto& [name, t] : I.topics)
+        if (t.index < 0) throw DataError(I.path + ": topic '" + name + "' has no messages");
+    }
+  }
+}
+
+}  // namespace kestrel::rosbag_source
