@@ -2,7 +2,7 @@ include(GoogleTest)
 
 add_subdirectory(test_plugins)
 
-add_library(kestrel_test_support STATIC support/test_support.cpp support/small_solve.cpp)
+add_library(kestrel_test_support STATIC support/test_support.cpp support/small_solve.cpp support/open_source.cpp)
 target_include_directories(kestrel_test_support PUBLIC support)
 target_link_libraries(kestrel_test_support PUBLIC kestrel_internal)
 

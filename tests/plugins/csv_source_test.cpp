@@ -2,6 +2,7 @@
 
 #include "config/validate.hpp"
 #include "plugins/plugin_registry.hpp"
+#include "open_source.hpp"
 #include "test_support.hpp"
 
 namespace kestrel {
@@ -12,13 +13,7 @@ class CsvSourceTest : public ::testing::Test {
   void SetUp() override { registry_.Scan({KESTREL_BUNDLED_PLUGIN_DIR}); }
 
   std::unique_ptr<DataSource> Open(const std::string& yaml) {
-    test::WriteText(dir_.File("p.yaml"), yaml);
-    config::Node n = config::LoadYamlFile(dir_.File("p.yaml"));
-    const PluginDescriptor& d = registry_.Get("csv").d();
-    DiagnosticSink sink;
-    Params p = config::Validate(n, d.schema, "data", sink, {"source"});
-    sink.ThrowIfAny();
-    return d.make_source(SourceSetup{p});
+    return test::OpenSource(registry_, "csv", dir_.File("p.yaml"), yaml);
   }
 
   std::string ErrorOf(const std::string& yaml) {

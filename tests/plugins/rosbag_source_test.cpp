@@ -31,6 +31,7 @@
 
 #include "config/validate.hpp"
 #include "plugins/plugin_registry.hpp"
+#include "open_source.hpp"
 #include "test_support.hpp"
 
 namespace kestrel {
@@ -56,13 +57,7 @@ class RosbagSourceTest : public ::testing::Test {
   void SetUp() override { registry_.Scan({KESTREL_BUNDLED_PLUGIN_DIR}); }
 
   std::unique_ptr<DataSource> Open(const std::string& yaml) {
-    test::WriteText(dir_.File("p.yaml"), yaml);
-    config::Node n = config::LoadYamlFile(dir_.File("p.yaml"));
-    const PluginDescriptor& d = registry_.Get("rosbag").d();
-    DiagnosticSink sink;
-    Params p = config::Validate(n, d.schema, "data", sink, {"source"});
-    sink.ThrowIfAny();
-    return d.make_source(SourceSetup{p});
+    return test::OpenSource(registry_, "rosbag", dir_.File("p.yaml"), yaml);
   }
 
   std::vector<Measurement> ReadAll(const std::string& yaml) {
