@@ -3,6 +3,7 @@
 #include "kestrel/so3.hpp"
 #include "kestrel/testing/jacobian_check.hpp"
 #include "position_prior/position_residual.hpp"
+#include "small_solve.hpp"
 
 namespace kestrel::position_prior {
 namespace {
@@ -25,6 +26,33 @@ TEST(PositionResidual, JacobiansMatchNumeric) {
     auto check = testing::CheckJacobians(r, {testing::RandomState(seed)});
     EXPECT_TRUE(check.ok) << check.report;
   }
+}
+
+TEST(PositionResidual, AloneRecoversThePositionAndRelativeModeTheOffset) {
+  NavState x0;
+  x0.p_W = Eigen::Vector3d(5, -3, 1);
+  auto x = test::SolveSmall({x0}, {{{0}, std::make_shared<PositionResidual>(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d::Zero(),
+                                                                            Eigen::Vector3d(0.01, 0.2, 0.2))}});
+  EXPECT_LT((x[0].p_W - Eigen::Vector3d(1, 2, 3)).norm(), 1e-8);
+  // Relative: body a measured 2 m above body b, b pinned by an absolute prior.
+  NavState a, b;
+  a.p_W = Eigen::Vector3d(4, 4, 4);
+  auto y = test::SolveSmall(
+      {a, b},
+      {{{1}, std::make_shared<PositionResidual>(Eigen::Vector3d(1, 1, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.1))},
+       {{0, 1}, std::make_shared<PositionResidual>(PositionResidual::Relative(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d::Zero(),
+                                                                              Eigen::Vector3d::Constant(0.1), false))}});
+  EXPECT_LT((y[0].p_W - Eigen::Vector3d(1, 1, 2)).norm(), 1e-8);
+}
+
+TEST(PositionResidual, RelativeJacobiansMatchNumeric) {
+  for (unsigned seed = 1; seed <= 5; ++seed)
+    for (bool in_b : {false, true}) {
+      auto r = PositionResidual::Relative(Eigen::Vector3d(0.3, -0.2, 2.0), Eigen::Vector3d(0.1, 0.05, -0.1),
+                                          Eigen::Vector3d(0.1, 0.2, 0.3), in_b);
+      auto c = testing::CheckJacobians(r, {testing::RandomState(seed), testing::RandomState(seed + 50)});
+      EXPECT_TRUE(c.ok) << c.report;
+    }
 }
 
 }  // namespace
