@@ -109,41 +109,36 @@ Decoded PoseToPosition(const rosbag::MessageInstance& m) {
   return d;
 }
 
+// The pose part of PoseWithCovarianceStamped and Odometry (both carry a
+// geometry_msgs/PoseWithCovariance): the full pose with its 6x6 covariance, or
+// the position with the 3x3 position block.
+void FromPoseWithCovariance(const geometry_msgs::PoseWithCovariance& pc, bool position_only, Decoded* d) {
+  if (position_only) {
+    d->values = Vec3(pc.pose.position.x, pc.pose.position.y, pc.pose.position.z);
+    if (CovarianceGiven(pc.covariance)) d->covariance = RowMajor(pc.covariance, 6).topLeftCorner(3, 3);
+  } else {
+    d->values = PoseVec(pc.pose);
+    if (CovarianceGiven(pc.covariance)) d->covariance = RowMajor(pc.covariance, 6);
+  }
+}
+
+template <typename Msg>
+Decoded PoseWithCovarianceOf(const rosbag::MessageInstance& m, bool position_only) {
+  auto p = Instantiate<Msg>(m);
+  Decoded d;
+  SetHeader(p->header, &d);
+  FromPoseWithCovariance(p->pose, position_only, &d);
+  return d;
+}
+
 Decoded PoseCovToPose(const rosbag::MessageInstance& m) {
-  auto p = Instantiate<geometry_msgs::PoseWithCovarianceStamped>(m);
-  Decoded d;
-  SetHeader(p->header, &d);
-  d.values = PoseVec(p->pose.pose);
-  if (CovarianceGiven(p->pose.covariance)) d.covariance = RowMajor(p->pose.covariance, 6);
-  return d;
+  return PoseWithCovarianceOf<geometry_msgs::PoseWithCovarianceStamped>(m, false);
 }
-
 Decoded PoseCovToPosition(const rosbag::MessageInstance& m) {
-  auto p = Instantiate<geometry_msgs::PoseWithCovarianceStamped>(m);
-  Decoded d;
-  SetHeader(p->header, &d);
-  d.values = Vec3(p->pose.pose.position.x, p->pose.pose.position.y, p->pose.pose.position.z);
-  if (CovarianceGiven(p->pose.covariance)) d.covariance = RowMajor(p->pose.covariance, 6).topLeftCorner(3, 3);
-  return d;
+  return PoseWithCovarianceOf<geometry_msgs::PoseWithCovarianceStamped>(m, true);
 }
-
-Decoded OdomToPose(const rosbag::MessageInstance& m) {
-  auto p = Instantiate<nav_msgs::Odometry>(m);
-  Decoded d;
-  SetHeader(p->header, &d);
-  d.values = PoseVec(p->pose.pose);
-  if (CovarianceGiven(p->pose.covariance)) d.covariance = RowMajor(p->pose.covariance, 6);
-  return d;
-}
-
-Decoded OdomToPosition(const rosbag::MessageInstance& m) {
-  auto p = Instantiate<nav_msgs::Odometry>(m);
-  Decoded d;
-  SetHeader(p->header, &d);
-  d.values = Vec3(p->pose.pose.position.x, p->pose.pose.position.y, p->pose.pose.position.z);
-  if (CovarianceGiven(p->pose.covariance)) d.covariance = RowMajor(p->pose.covariance, 6).topLeftCorner(3, 3);
-  return d;
-}
+Decoded OdomToPose(const rosbag::MessageInstance& m) { return PoseWithCovarianceOf<nav_msgs::Odometry>(m, false); }
+Decoded OdomToPosition(const rosbag::MessageInstance& m) { return PoseWithCovarianceOf<nav_msgs::Odometry>(m, true); }
 
 Decoded OdomToVelocity(const rosbag::MessageInstance& m) {
   auto p = Instantiate<nav_msgs::Odometry>(m);
