@@ -28,9 +28,16 @@ std::vector<double> SampleTimes(const HoverScenario& s) {
   std::vector<double> ts;
   for (double t = 0.0; t <= s.Duration(); t += 0.173) ts.push_back(t);
   const double r = s.config().ramp;
+  const auto& c = s.config();
+  std::vector<double> edges;
   for (const auto& w : s.HoverWindows())
-    for (double edge : {w.start - r, w.start, w.end, w.end + r})
-      for (double d : {-3e-3, -1e-3, 1e-3, 3e-3, 0.3 * r, -0.3 * r}) ts.push_back(edge + d);
+    for (double edge : {w.start - r, w.start, w.end, w.end + r, w.end + r + c.catch_up})
+      edges.push_back(edge);
+  for (double edge : {c.ugv_start, c.ugv_start + c.ugv_start_ramp, c.ugv_start + c.follow_lag,
+                      c.takeoff_start, c.takeoff_start + c.takeoff_duration})
+    edges.push_back(edge);
+  for (double edge : edges)
+    for (double d : {-3e-3, -1e-3, 1e-3, 3e-3, 0.3 * r, -0.3 * r}) ts.push_back(edge + d);
   return ts;
 }
 
@@ -68,6 +75,52 @@ TEST(HoverScenario, DerivativesWithShortRampsAndAWindowAtTheStart) {
   const HoverScenario s(c);
   CheckDerivatives(s);
   EXPECT_EQ(s.TimeWarp(0.0), 0.0);
+}
+
+/// Every optional phase on: the UGV starts at 6 s, the UAV takes off from its
+/// deck at 1 s, trails it by 2 s and catches up within 15 s after each hover.
+HoverScenario::Config FullConfig() {
+  HoverScenario::Config c;
+  c.ugv_start = 6.0;
+  c.ugv_start_ramp = 3.0;
+  c.follow_lag = 2.0;
+  c.catch_up = 15.0;
+  c.takeoff_start = 1.0;
+  c.takeoff_duration = 4.0;
+  c.ground_height = 0.3;
+  return c;
+}
+
+TEST(HoverScenario, DerivativesWithStartLagCatchUpAndTakeoff) { CheckDerivatives(HoverScenario(FullConfig())); }
+
+TEST(HoverScenario, TakesOffFromTheStandingUgvAndCatchesUpAfterEachHover) {
+  const HoverScenario s(FullConfig());
+  const auto& c = s.config();
+  // Before anything moves: both vehicles still, the UAV on the UGV's deck, its IMU
+  // reading exactly -g rotated into the body and no rotation.
+  for (double t : {0.0, 0.5, 0.999}) {
+    EXPECT_EQ(s.UgvVelocity(t).norm(), 0.0) << t;
+    EXPECT_EQ(s.UavVelocity(t).norm(), 0.0) << t;
+    EXPECT_NEAR((s.UavPosition(t) - s.UgvPosition(t) - Eigen::Vector3d(0, 0, 0.3)).norm(), 0.0, 1e-12);
+    const Eigen::Matrix<double, 6, 1> m = s.UavImu(t, kG);
+    EXPECT_LT((m.head<3>() - s.UavRotation(t).transpose() * -kG).norm(), 1e-12) << t;
+    EXPECT_EQ(m.tail<3>().norm(), 0.0) << t;
+  }
+  // Airborne at the commanded height after take-off (jitter only a few cm).
+  EXPECT_NEAR(s.Height(5.0), c.altitude, 1e-12);
+  EXPECT_NEAR(s.UavPosition(5.5).z(), c.altitude, 0.05);
+  // Following: the UAV is follow_lag behind on the path, also after each catch-up.
+  const double cruise = c.ugv_start + c.ugv_start_ramp + c.follow_lag + 1.0;
+  EXPECT_NEAR(s.TimeWarp(cruise), s.UgvWarp(cruise - c.follow_lag), 1e-9);
+  for (const auto& w : s.HoverWindows()) {
+    const double after = w.end + c.ramp + c.catch_up + 0.5;
+    EXPECT_NEAR(s.TimeWarp(after), s.UgvWarp(after - c.follow_lag), 1e-9) << w.start;
+    EXPECT_EQ(s.TimeWarp(0.5 * (w.start + w.end), 1), 0.0);  // holds position in hover
+    // Catching up: faster than the UGV, at most 1 + 1.875 d / T.
+    const double d = (w.end - w.start) + c.ramp;
+    const double mid = w.end + c.ramp + 0.5 * c.catch_up;
+    EXPECT_NEAR(s.TimeWarp(mid, 1), 1.0 + 1.875 * d / c.catch_up, 1e-12);
+  }
 }
 
 TEST(HoverScenario, TimeWarpIsMonotoneWithPlateaus) {
@@ -242,6 +295,17 @@ EulerResult IntegrateImu(const HoverScenario& s, double t_start, bool midpoint_a
           so3::Log(Eigen::Matrix3d(R.transpose() * s.UavRotation(t_end))).norm()};
 }
 
+TEST(HoverScenario, EulerIntegratedImuReproducesTruthThroughTakeoffAndCatchUp) {
+  const HoverScenario s(FullConfig());
+  // Take-off and UGV start, a hover's end and the catch-up, cruise.
+  for (double t_start : {0.0, 4.0, 27.0, 33.0, 40.0}) {
+    const EulerResult mid = IntegrateImu(s, t_start, true);
+    EXPECT_LT(mid.dv, 5e-5) << "from " << t_start;
+    EXPECT_LT(mid.dp, 1e-4) << "from " << t_start;
+    EXPECT_LT(mid.dR, 1e-5) << "from " << t_start;
+  }
+}
+
 TEST(HoverScenario, EulerIntegratedImuReproducesTruth) {
   const HoverScenario s;
   // From cruise, into the first hover, across the second, from the last one's ramp.
@@ -266,6 +330,20 @@ TEST(HoverScenario, RejectsOverlappingWindows) {
   EXPECT_THROW(HoverScenario{c}, std::invalid_argument);
   c.hover = {{10.0, 10.0}};
   EXPECT_THROW(HoverScenario{c}, std::invalid_argument);
+  c.hover = {{10.0, 15.0}, {30.0, 35.0}};
+  c.catch_up = 13.0;  // 15 + 1.5 + 13 > 30 - 1.5
+  EXPECT_THROW(HoverScenario{c}, std::invalid_argument);
+  c.catch_up = 10.0;
+  EXPECT_NO_THROW(HoverScenario{c});
+  c.ugv_start = 5.0;
+  c.ugv_start_ramp = 3.0;
+  c.follow_lag = 1.0;  // 10 - 1.5 - 1 < 5 + 3
+  EXPECT_THROW(HoverScenario{c}, std::invalid_argument);
+  c.ugv_start = 4.0;
+  EXPECT_NO_THROW(HoverScenario{c});
+  c.catch_up = -1.0;
+  EXPECT_THROW(HoverScenario{c}, std::invalid_argument);
+  c.catch_up = 0.0;
   c.hover = {};
   c.ramp = 0.0;
   EXPECT_THROW(HoverScenario{c}, std::invalid_argument);

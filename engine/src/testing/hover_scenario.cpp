@@ -11,10 +11,16 @@
 //   r/2 + (t - a)                    on the plateau,
 //   r/2 + (b - a) + r (x - P(x)),  x = (t-b)/r   on the falling ramp,
 //   (b - a) + r                      after it.
-// s(t) = t - sum_k (I_k(t) - I_k(0)), s' = 1 - sum_k B_k, s'' = -sum_k B_k'.
+// s(t) = u(t - lag) - sum_k (I_k(t) - I_k(0)) + sum_k (C_k(t) - C_k(0)),
+// s' = u'(t - lag) - sum_k B_k + sum_k C_k', s'' likewise, with the catch-up
+// C_k(t) = d_k S(x), x = (t - b_k - r) / T clamped to [0, 1] (a smoothstep
+// whose derivative d_k S'(x) / T is the extra path speed).
+// The UGV's u(t) is the running integral of a rise (the rising half of a bump
+// that reaches 1 at ugv_start + ugv_start_ramp and stays there): u(t) = R(t) - R(0).
 #include "kestrel/testing/hover_scenario.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -39,6 +45,15 @@ double Smoothstep(double x, int derivative) {
 double SmoothstepIntegral(double x) {
   const double x2 = x * x;
   return x2 * x2 * (2.5 + x * (-3.0 + x));
+}
+
+/// S(x(t)), x = (t - t0) / T clamped to [0, 1], and its time derivatives
+/// (derivative 0, 1, 2): a C2 transition from 0 to 1 over [t0, t0 + T].
+double Transition(double t, double t0, double T, int derivative) {
+  if (t <= t0) return 0.0;
+  if (t >= t0 + T) return derivative == 0 ? 1.0 : 0.0;
+  const double x = (t - t0) / T;
+  return Smoothstep(x, derivative) / std::pow(T, derivative);
 }
 
 /// The bump of window w (ramp r): derivative -1 is its running integral from
@@ -144,32 +159,55 @@ HoverScenario::HoverScenario(Config config)
     if (!(h[k].end > h[k].start))
       throw std::invalid_argument("HoverScenario: hover window " + std::to_string(k) +
                                   " must have end > start");
-    if (k > 0 && h[k - 1].end + config_.ramp > h[k].start - config_.ramp)
+    if (k > 0 && h[k - 1].end + config_.ramp + config_.catch_up > h[k].start - config_.ramp)
       throw std::invalid_argument("HoverScenario: hover windows " + std::to_string(k - 1) +
                                   " and " + std::to_string(k) +
-                                  " overlap (including their ramps) or are not sorted");
+                                  " overlap (including their ramps and catch-up) or are not sorted");
+    if (config_.ugv_start_ramp > 0.0 &&
+        h[k].start - config_.ramp - config_.follow_lag < config_.ugv_start + config_.ugv_start_ramp)
+      throw std::invalid_argument("HoverScenario: hover window " + std::to_string(k) +
+                                  " begins (ramp and follow lag included) before the UGV is up to speed at " +
+                                  std::to_string(config_.ugv_start + config_.ugv_start_ramp) + " s");
   }
+  for (double v : {config_.follow_lag, config_.catch_up, config_.ugv_start_ramp,
+                   config_.takeoff_duration})
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(
+          "HoverScenario: follow_lag, catch_up, ugv_start_ramp and takeoff_duration must be >= 0");
+}
+
+double HoverScenario::UgvWarp(double t, int derivative) const {
+  const double r = config_.ugv_start_ramp;
+  if (!(r > 0.0)) return derivative == 0 ? t : derivative == 1 ? 1.0 : 0.0;
+  const Window rise{config_.ugv_start + r, std::numeric_limits<double>::infinity()};
+  if (derivative == 0) return Bump(rise, r, t, -1) - Bump(rise, r, 0.0, -1);
+  return Bump(rise, r, t, derivative - 1);
 }
 
 double HoverScenario::TimeWarp(double t, int derivative) const {
-  const double r = config_.ramp;
-  switch (derivative) {
-    case 0: {
-      double s = t;
-      for (const auto& w : config_.hover) s -= Bump(w, r, t, -1) - Bump(w, r, 0.0, -1);
-      return s;
-    }
-    case 1: {
-      double s = 1.0;
-      for (const auto& w : config_.hover) s -= Bump(w, r, t, 0);
-      return s;
-    }
-    default: {
-      double s = 0.0;
-      for (const auto& w : config_.hover) s -= Bump(w, r, t, 1);
-      return s;
+  const double r = config_.ramp, T = config_.catch_up;
+  double s = UgvWarp(t - config_.follow_lag, derivative);
+  for (const auto& w : config_.hover) {
+    if (derivative == 0) s -= Bump(w, r, t, -1) - Bump(w, r, 0.0, -1);
+    else s -= Bump(w, r, t, derivative - 1);
+    if (T > 0.0) {
+      const double delay = (w.end - w.start) + r, t0 = w.end + r;
+      if (derivative == 0) s += delay * (Transition(t, t0, T, 0) - Transition(0.0, t0, T, 0));
+      else s += delay * Transition(t, t0, T, derivative);
     }
   }
+  return s;
+}
+
+double HoverScenario::FlightEnvelope(double t, int derivative) const {
+  if (!(config_.takeoff_duration > 0.0)) return derivative == 0 ? 1.0 : 0.0;
+  return Transition(t, config_.takeoff_start, config_.takeoff_duration, derivative);
+}
+
+double HoverScenario::Height(double t, int derivative) const {
+  if (!(config_.takeoff_duration > 0.0)) return derivative == 0 ? config_.altitude : 0.0;
+  const double h0 = config_.ground_height;
+  return (derivative == 0 ? h0 : 0.0) + (config_.altitude - h0) * FlightEnvelope(t, derivative);
 }
 
 bool HoverScenario::InHover(double t) const {
@@ -200,21 +238,38 @@ Eigen::Vector3d HoverScenario::JitterAt(double t, int derivative) const {
 }
 
 Eigen::Vector3d HoverScenario::UavPosition(double t) const {
-  return Path(TimeWarp(t, 0), 0) + Eigen::Vector3d(0.0, 0.0, config_.altitude) + JitterAt(t, 0);
+  return Path(TimeWarp(t, 0), 0) + Eigen::Vector3d(0.0, 0.0, Height(t, 0)) +
+         FlightEnvelope(t, 0) * JitterAt(t, 0);
 }
 
 Eigen::Vector3d HoverScenario::UavVelocity(double t) const {
-  return Path(TimeWarp(t, 0), 1) * TimeWarp(t, 1) + JitterAt(t, 1);
+  return Path(TimeWarp(t, 0), 1) * TimeWarp(t, 1) + Eigen::Vector3d(0.0, 0.0, Height(t, 1)) +
+         FlightEnvelope(t, 1) * JitterAt(t, 0) + FlightEnvelope(t, 0) * JitterAt(t, 1);
 }
 
 Eigen::Vector3d HoverScenario::UavAcceleration(double t) const {
   const double s = TimeWarp(t, 0), ds = TimeWarp(t, 1), dds = TimeWarp(t, 2);
-  return Path(s, 2) * (ds * ds) + Path(s, 1) * dds + JitterAt(t, 2);
+  const double F = FlightEnvelope(t, 0), dF = FlightEnvelope(t, 1), ddF = FlightEnvelope(t, 2);
+  return Path(s, 2) * (ds * ds) + Path(s, 1) * dds + Eigen::Vector3d(0.0, 0.0, Height(t, 2)) +
+         ddF * JitterAt(t, 0) + 2.0 * dF * JitterAt(t, 1) + F * JitterAt(t, 2);
 }
 
-Eigen::Matrix3d HoverScenario::UavRotation(double t) const { return angles_.Rotation(t); }
+Eigen::Vector3d HoverScenario::UavAngles(double t, int derivative) const {
+  const Eigen::Vector3d E = angles_.Angles(t, 0);
+  if (!(config_.takeoff_duration > 0.0)) return derivative == 0 ? E : angles_.Angles(t, 1);
+  const Eigen::Vector3d e0 = angles_.Angles(config_.takeoff_start, 0);
+  if (derivative == 0) return e0 + FlightEnvelope(t, 0) * (E - e0);
+  return FlightEnvelope(t, 1) * (E - e0) + FlightEnvelope(t, 0) * angles_.Angles(t, 1);
+}
 
-Eigen::Vector3d HoverScenario::UavBodyRate(double t) const { return angles_.BodyRate(t); }
+Eigen::Matrix3d HoverScenario::UavRotation(double t) const {
+  const Eigen::Vector3d a = UavAngles(t, 0);
+  return so3::FromRollPitchYaw(a(0), a(1), a(2));
+}
+
+Eigen::Vector3d HoverScenario::UavBodyRate(double t) const {
+  return SmoothScenario::BodyRateFromEulerRates(UavAngles(t, 0), UavAngles(t, 1));
+}
 
 NavState HoverScenario::UavState(double t) const {
   NavState x;
@@ -228,18 +283,26 @@ Eigen::Matrix<double, 6, 1> HoverScenario::UavImu(double t, const Eigen::Vector3
   return IdealImu(UavRotation(t), UavAcceleration(t), UavBodyRate(t), g_W);
 }
 
-Eigen::Vector3d HoverScenario::UgvPosition(double t) const { return Path(t, 0); }
-Eigen::Vector3d HoverScenario::UgvVelocity(double t) const { return Path(t, 1); }
-Eigen::Vector3d HoverScenario::UgvAcceleration(double t) const { return Path(t, 2); }
+Eigen::Vector3d HoverScenario::UgvPosition(double t) const { return Path(UgvWarp(t, 0), 0); }
+Eigen::Vector3d HoverScenario::UgvVelocity(double t) const {
+  return Path(UgvWarp(t, 0), 1) * UgvWarp(t, 1);
+}
+Eigen::Vector3d HoverScenario::UgvAcceleration(double t) const {
+  const double u = UgvWarp(t, 0), du = UgvWarp(t, 1);
+  return Path(u, 2) * (du * du) + Path(u, 1) * UgvWarp(t, 2);
+}
 
+// The path tangent g'(u) never vanishes (the speed along the eight is >= 0.42 m/s
+// at u' = 1), so its direction is the yaw also while the UGV stands still.
 double HoverScenario::UgvYaw(double t) const {
-  const Eigen::Vector3d v = UgvVelocity(t);
-  return std::atan2(v.y(), v.x());
+  const Eigen::Vector3d d = Path(UgvWarp(t, 0), 1);
+  return std::atan2(d.y(), d.x());
 }
 
 double HoverScenario::UgvYawRate(double t) const {
-  const Eigen::Vector3d v = UgvVelocity(t), a = UgvAcceleration(t);
-  return (v.x() * a.y() - v.y() * a.x()) / (v.x() * v.x() + v.y() * v.y());
+  const double u = UgvWarp(t, 0);
+  const Eigen::Vector3d d = Path(u, 1), dd = Path(u, 2);
+  return (d.x() * dd.y() - d.y() * dd.x()) / (d.x() * d.x() + d.y() * d.y()) * UgvWarp(t, 1);
 }
 
 Eigen::Matrix3d HoverScenario::UgvRotation(double t) const {

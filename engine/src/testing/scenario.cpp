@@ -76,8 +76,12 @@ Eigen::Matrix3d SmoothScenario::Rotation(double t) const {
 }
 
 Eigen::Vector3d SmoothScenario::BodyRate(double t) const {
-  const Eigen::Vector3d a = Angles(t, 0);
-  const Eigen::Vector3d d = Angles(t, 1);  // droll, dpitch, dyaw
+  return BodyRateFromEulerRates(Angles(t, 0), Angles(t, 1));
+}
+
+Eigen::Vector3d SmoothScenario::BodyRateFromEulerRates(const Eigen::Vector3d& a,
+                                                       const Eigen::Vector3d& d) {
+  // d = droll, dpitch, dyaw
   const double sr = std::sin(a(0)), cr = std::cos(a(0));
   const double sp = std::sin(a(1)), cp = std::cos(a(1));
   return {d(0) - sp * d(2), cr * d(1) + sr * cp * d(2), -sr * d(1) + cr * cp * d(2)};

@@ -37,9 +37,34 @@ namespace kestrel::testing {
 ///   (within +-0.1 rad) and a slowly varying yaw, from a SmoothScenario's angle
 ///   axes (its position axes are unused); body rates are analytic.
 ///
-/// Hover windows must have end > start and their ramps must not overlap
-/// (end_k + ramp <= start_{k+1} - ramp); otherwise the constructor throws
-/// std::invalid_argument. A ramp may begin before t = 0 (s(0) = 0 regardless).
+/// Optional phases (all off by default, which gives the setting above):
+///
+/// - UGV start (ugv_start_ramp > 0): the UGV stands at g(0) until ugv_start and
+///   speeds up to its path speed over ugv_start_ramp (its path parameter is
+///   u(t) = integral of a smoothstep rise, so u' goes 0 -> 1, C2). Without it,
+///   u(t) = t. The UGV's yaw is the path tangent's direction, so it is defined
+///   when it stands.
+/// - Follow lag (follow_lag > 0): the UAV trails the UGV on the path by
+///   follow_lag seconds, s(t) = u(t - follow_lag) - (hover delays) + (catch-ups),
+///   the controller lag of a follow-me autopilot.
+/// - Catch-up (catch_up > 0): after window k's falling ramp the UAV makes up the
+///   delay d_k = (end_k - start_k) + ramp over catch_up seconds, adding the bump
+///   d_k S'(x) / catch_up to s' (x = (t - end_k - ramp) / catch_up), whose
+///   integral is d_k S(x); afterwards it is back at follow_lag behind the UGV.
+///   Peak speed-up: s' = 1 + 1.875 d_k / catch_up. Without it, the UAV stays
+///   behind by the accumulated delays.
+/// - Take-off (takeoff_duration > 0): the UAV sits ground_height above the path
+///   plane (on the UGV's deck) until takeoff_start and climbs to `altitude` over
+///   takeoff_duration along a quintic smoothstep; the same envelope F(t) in [0, 1]
+///   scales the position-hold jitter and the attitude's motion, so on the ground
+///   the UAV is still: angles = e0 + F(t) (E(t) - e0), e0 = E(takeoff_start).
+///
+/// Hover windows must have end > start and their ramps (and catch-ups) must not
+/// overlap (end_k + ramp + catch_up <= start_{k+1} - ramp); with a UGV start, a
+/// window's rising ramp must begin after the UGV is up to speed, follow lag
+/// included (start_k - ramp - follow_lag >= ugv_start + ugv_start_ramp);
+/// otherwise the constructor throws std::invalid_argument. Without a UGV start a
+/// ramp may begin before t = 0 (s(0) = -follow_lag regardless).
 class HoverScenario {
  public:
   struct Window {
@@ -54,8 +79,16 @@ class HoverScenario {
     // UGV figure-of-eight.
     double ugv_a = 6.0, ugv_b = 3.0, ugv_period = 60.0;
     // UAV.
+    double ugv_start = 0.0;       ///< s, the UGV starts driving (with ugv_start_ramp > 0)
+    double ugv_start_ramp = 0.0;  ///< s to reach path speed; 0: driving from t = -inf
+    // UAV.
     double altitude = 2.0;  ///< m above the UGV's path
     double ramp = 1.5;      ///< s, length of each smoothstep ramp of the time warp
+    double follow_lag = 0.0;  ///< s the UAV trails the UGV on the path
+    double catch_up = 0.0;    ///< s to make up each hover's delay; 0: stays behind
+    double takeoff_start = 0.0;     ///< s
+    double takeoff_duration = 0.0;  ///< s; 0: airborne at `altitude` throughout
+    double ground_height = 0.0;     ///< m above the path plane before take-off
     std::vector<Window> hover = DefaultHoverWindows();
     std::vector<Jitter> jitter_x = DefaultJitterX(), jitter_y = DefaultJitterY(),
                         jitter_z = DefaultJitterZ();  ///< world x, y, z
@@ -79,8 +112,14 @@ class HoverScenario {
   const std::vector<Window>& HoverWindows() const { return config_.hover; }
   double Duration() const { return config_.duration; }
 
-  /// The time warp s(t) and its derivatives (derivative 0, 1, 2).
+  /// The UAV's path parameter s(t) and its derivatives (derivative 0, 1, 2).
   double TimeWarp(double t, int derivative = 0) const;
+  /// The UGV's path parameter u(t) and its derivatives (derivative 0, 1, 2).
+  double UgvWarp(double t, int derivative = 0) const;
+  /// The flight envelope F(t): 0 before take-off, 1 after it (derivative 0, 1, 2).
+  double FlightEnvelope(double t, int derivative = 0) const;
+  /// The UAV's height above the path plane (without jitter), derivative 0, 1, 2.
+  double Height(double t, int derivative = 0) const;
   /// True inside a window's plateau (start <= t <= end), where s'(t) == 0.
   bool InHover(double t) const;
 
@@ -107,6 +146,8 @@ class HoverScenario {
 
  private:
   Eigen::Vector3d JitterAt(double t, int derivative) const;
+  /// Roll, pitch, yaw of the UAV and their rates (derivative 0, 1).
+  Eigen::Vector3d UavAngles(double t, int derivative) const;
 
   Config config_;
   SmoothScenario angles_;  ///< only its attitude is used

@@ -39,8 +39,13 @@ class SmoothScenario {
   /// Noise-free IMU sample (ax ay az wx wy wz): a_m = R^T (a - g), w_m = w_B.
   Eigen::Matrix<double, 6, 1> Imu(double t, const Eigen::Vector3d& g_W) const;
 
- private:
+  /// Roll, pitch, yaw (derivative 0) or their time derivatives (1, 2).
   Eigen::Vector3d Angles(double t, int derivative) const;
+  /// The body rate w_B of R = Rz(yaw) Ry(pitch) Rx(roll) from the angles and their rates.
+  static Eigen::Vector3d BodyRateFromEulerRates(const Eigen::Vector3d& angles,
+                                                const Eigen::Vector3d& rates);
+
+ private:
   Axis axes_[6];
 };
 
