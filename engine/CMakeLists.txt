@@ -9,6 +9,7 @@ add_library(kestrel SHARED
   src/core/time.cpp
   src/config/config_node.cpp
   src/config/validate.cpp
+  src/config/params_file.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/json_schema.cpp
   src/plugins/plugin_registry.cpp
@@ -23,6 +24,7 @@ add_library(kestrel SHARED
   src/evaluation/truth_track.cpp
   src/io/atomic_file.cpp
   src/io/run_outputs.cpp
+  src/util/find_program.cpp
   src/testing/jacobian_check.cpp
   src/testing/scenario.cpp
   src/testing/hover_scenario.cpp
@@ -56,10 +58,12 @@ add_executable(kestrel_cli
   src/cli/run_command.cpp
   src/cli/plugins_command.cpp
   src/cli/schema_command.cpp
+  src/cli/simulate_command.cpp
   src/experiment/experiment_config.cpp
   src/experiment/experiment_runner.cpp
   src/experiment/experiment_tables.cpp
   src/experiment/process_pool.cpp
+  src/experiment/scenario_file.cpp
 )
 set_target_properties(kestrel_cli PROPERTIES OUTPUT_NAME kestrel INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

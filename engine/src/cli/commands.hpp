@@ -22,4 +22,21 @@ int WriteSchema(const std::string& pipeline, const std::string& output);
 /// Writes docs/plugins/<name>.md for every bundled plugin.
 int WritePluginMarkdown(const std::string& dir);
 
+struct SimulateOptions {
+  std::string scenario;                ///< scenario YAML file
+  std::string output_dir;              ///< -o, passed on
+  bool has_seed = false;               ///< --seed given
+  long long seed = 0;
+  std::vector<std::string> overrides;  ///< --set key.path=value, in order
+  bool csv = false;                    ///< adds --set output.csv=true
+};
+
+/// The simulator's arguments after its program:
+/// SCENARIO -o OUT [--seed N] [--set k=v]... [--set output.csv=true].
+std::vector<std::string> SimulatorArguments(const SimulateOptions& options);
+/// Checks the scenario file (kestrel_scenario: 1, simulator:), finds the
+/// simulator program and runs it with SimulatorArguments(), standard streams
+/// inherited. Returns its exit status (128 + N when killed by signal N).
+int Simulate(const SimulateOptions& options);
+
 }  // namespace kestrel::cli

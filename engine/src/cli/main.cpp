@@ -1,4 +1,4 @@
-// kestrel: run pipelines, validate them, list plugins.
+// kestrel: run pipelines, validate them, list plugins, simulate scenarios, run experiments.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -44,6 +44,14 @@ int main(int argc, char** argv) {
   schema_cmd->add_option("--pipeline", schema_pipeline, "also search this pipeline's plugin_paths");
   schema_cmd->add_option("-o,--output", schema_output, "file to write (default: standard output)");
 
+  kestrel::cli::SimulateOptions sim;
+  auto* sim_cmd = app.add_subcommand("simulate", "run a scenario file's simulator program: simulated data for a pipeline");
+  sim_cmd->add_option("scenario", sim.scenario, "scenario YAML file (kestrel_scenario: 1, simulator: PROGRAM)")->required();
+  sim_cmd->add_option("-o,--output", sim.output_dir, "output folder (written by the simulator)")->required();
+  auto* seed_opt = sim_cmd->add_option("--seed", sim.seed, "random seed (instead of the file's seed:)");
+  sim_cmd->add_option("--set", sim.overrides, "override a scenario value: key.path=value (YAML value)");
+  sim_cmd->add_flag("--csv", sim.csv, "also write CSV files (--set output.csv=true)");
+
   kestrel::ExperimentOptions exp;
   auto* exp_cmd = app.add_subcommand("experiment", "run an experiment: variants x seeds, tables and figures");
   exp_cmd->add_option("experiment", exp.file, "experiment YAML file")->required();
@@ -52,7 +60,9 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("-q,--quiet", exp.quiet, "no progress bar");
 
   CLI11_PARSE(app, argc, argv);
+  sim.has_seed = seed_opt->count() > 0;
   try {
+    if (*sim_cmd) return kestrel::cli::Simulate(sim);
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
     if (*exp_cmd) return kestrel::RunExperiment(exp);

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "config/validate.hpp"
+#include "kestrel/params_file.hpp"
 #include "pipeline/pipeline.hpp"
 #include "plugins/plugin_registry.hpp"
 
@@ -24,18 +24,6 @@ void PrintSchema(const ParamSchema& schema, const std::string& indent) {
     if (s.fields) PrintSchema(*s.fields, indent + "    ");
   }
 }
-void MarkdownRows(const ParamSchema& schema, const std::string& prefix, std::ostream& os) {
-  for (const auto& s : schema.specs()) {
-    std::string range;
-    if (s.min) range += (s.min_inclusive ? ">= " : "> ") + config::ShortNumber(*s.min);
-    if (s.max) range += std::string(range.empty() ? "" : ", ") + (s.max_inclusive ? "<= " : "< ") + config::ShortNumber(*s.max);
-    std::string def = s.default_value ? "`" + s.DefaultString() + "`" : (s.Required() ? "required" : "optional");
-    os << "| `" << prefix << s.name << "` | " << s.TypeString() << " | " << (s.unit.empty() ? "" : s.unit) << " | "
-       << def << " | " << range << " | " << s.doc << " |\n";
-    if (s.fields) MarkdownRows(*s.fields, prefix + s.name + (s.type == ParamType::kMap ? ".<name>." : "."), os);
-  }
-}
-
 }  // namespace
 
 std::string PluginMarkdown(const PluginDescriptor& d) {
@@ -50,8 +38,7 @@ std::string PluginMarkdown(const PluginDescriptor& d) {
     os << "\n";
   }
   if (!d.description.empty()) os << "\n## Model\n\n" << d.description << "\n";
-  os << "\n## Parameters\n\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
-  MarkdownRows(d.schema, "", os);
+  os << "\n## Parameters\n\n" << ParamsMarkdown(d.schema);
   return os.str();
 }
 

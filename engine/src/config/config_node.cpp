@@ -254,7 +254,7 @@ void ApplyOverride(Node& root, const std::string& assignment) {
 }
 
 namespace {
-void Emit(YAML::Emitter& out, const Node& n) {
+void Emit(YAML::Emitter& out, const Node& n, bool flow = false) {
   switch (n.kind) {
     case Node::Kind::kNull: out << YAML::Null; break;
     case Node::Kind::kScalar:
@@ -264,17 +264,18 @@ void Emit(YAML::Emitter& out, const Node& n) {
     case Node::Kind::kSequence: {
       bool flat = true;
       for (const auto& i : n.items) flat = flat && i.IsScalar();
-      if (flat) out << YAML::Flow;
+      if (flat || flow) out << YAML::Flow;
       out << YAML::BeginSeq;
-      for (const auto& i : n.items) Emit(out, i);
+      for (const auto& i : n.items) Emit(out, i, flow);
       out << YAML::EndSeq;
       break;
     }
     case Node::Kind::kMap:
+      if (flow) out << YAML::Flow;
       out << YAML::BeginMap;
       for (const auto& e : n.entries) {
         out << YAML::Key << e.key << YAML::Value;
-        Emit(out, e.value);
+        Emit(out, e.value, flow);
       }
       out << YAML::EndMap;
       break;
@@ -286,6 +287,13 @@ std::string ToYaml(const Node& node) {
   YAML::Emitter out;
   Emit(out, node);
   return std::string(out.c_str()) + "\n";
+}
+
+std::string ToFlowYaml(const Node& node) {
+  if (node.IsNull()) return "~";
+  YAML::Emitter out;
+  Emit(out, node, true);
+  return out.c_str();
 }
 
 std::string BaseDirectory(const SourceLocation& where) {

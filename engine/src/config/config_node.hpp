@@ -69,6 +69,11 @@ void ApplyOverride(Node& root, const std::string& assignment);
 /// Emits the tree as YAML text (the resolved pipeline).
 std::string ToYaml(const Node& node);
 
+/// The value as one line of flow-style YAML (`[1, 2]`, `{a: 1}`, `"quoted"`):
+/// the text of a "key.path=value" override that ApplyOverride reads back as
+/// the same value.
+std::string ToFlowYaml(const Node& node);
+
 /// Directory against which a relative path written at `where` resolves: the
 /// directory of that file, or the working directory for the command line.
 std::string BaseDirectory(const SourceLocation& where);

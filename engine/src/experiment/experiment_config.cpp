@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "config/validate.hpp"
+#include "experiment/scenario_file.hpp"
 
 namespace kestrel {
 using config::Node;
@@ -32,7 +33,7 @@ ExperimentConfig LoadExperiment(const std::string& file) {
   ExperimentConfig e;
   e.file = file;
   config::CheckKeys(doc, {"kestrel_experiment", "name", "description", "pipeline", "dataset", "scenario", "seeds",
-                          "data_key", "variants", "metrics", "figures"},
+                          "data_key", "data_file", "variants", "metrics", "figures"},
                     "", sink);
   std::int64_t version = 0;
   const Node* v = doc.Find("kestrel_experiment");
@@ -53,10 +54,17 @@ ExperimentConfig LoadExperiment(const std::string& file) {
     if (!std::filesystem::exists(e.pipeline)) sink.Add(n->where, "pipeline", "file not found: " + e.pipeline);
   }
   if (const Node* n = scalar("data_key", false)) e.data_key = n->scalar;
+  if (const Node* n = scalar("data_file", false)) {
+    e.data_file = n->scalar;
+    if (e.data_file.empty() || e.data_file.find('/') != std::string::npos || e.data_file == "." || e.data_file == "..")
+      sink.Add(n->where, "data_file", "expected a file name inside the data folder (e.g. uav_ugv.bag), found '" +
+                                          e.data_file + "'");
+  }
   const Node* ds = doc.Find("dataset");
   const Node* sc = doc.Find("scenario");
   if ((ds != nullptr) == (sc != nullptr))
-    sink.Add(doc.where, "dataset", "give either dataset: {dir: <folder>} or scenario: {program: ..., args: [...]} with seeds");
+    sink.Add(doc.where, "dataset",
+             "give either dataset: {dir: <folder>} or, with seeds, scenario: {file: SCENARIO.yaml} (or {program: ..., args: [...]})");
   if (ds) {
     config::CheckKeys(*ds, {"dir"}, "dataset", sink);
     const Node* d = ds->Find("dir");
@@ -64,18 +72,50 @@ ExperimentConfig LoadExperiment(const std::string& file) {
     else e.dataset_dir = config::ResolvePath(d->scalar, d->where);
     e.seeds = {0};
   }
-  if (sc) {
-    config::CheckKeys(*sc, {"program", "args"}, "scenario", sink);
+  if (sc && !sc->IsMap()) {
+    sink.Add(sc->where, "scenario", "expected {file: SCENARIO.yaml, set: {...}} or {program: ..., args: [...]}, found " + sc->Describe());
+  } else if (sc) {
+    config::CheckKeys(*sc, {"file", "set", "program", "args"}, "scenario", sink);
+    const Node* f = sc->Find("file");
     const Node* p = sc->Find("program");
-    e.simulator = p && p->IsScalar() ? p->scalar : "kestrel-uav-ugv-sim";
-    if (e.simulator.find('/') != std::string::npos && p) e.simulator = config::ResolvePath(e.simulator, p->where);
-    if (const Node* a = sc->Find("args")) {
-      if (!a->IsSequence()) sink.Add(a->where, "scenario.args", "expected a list of arguments, found " + a->Describe());
-      else
-        for (const auto& i : a->items) {
-          if (!i.IsScalar()) sink.Add(i.where, "scenario.args", "expected text, found " + i.Describe());
-          else e.simulator_args.push_back(i.scalar);
+    if (f) {
+      for (const char* k : {"program", "args"})
+        if (const Node::Entry* other = sc->FindEntry(k))
+          sink.Add(other->key_where, std::string("scenario.") + k,
+                   "scenario.file runs the file's simulator: give either file (and set) or program (and args)");
+      if (!f->IsScalar() || f->scalar.empty()) {
+        sink.Add(f->where, "scenario.file", "expected the scenario file, found " + f->Describe());
+      } else {
+        e.scenario_file = config::ResolvePath(f->scalar, f->where);
+        if (!std::filesystem::is_regular_file(e.scenario_file))
+          sink.Add(f->where, "scenario.file", "file not found: " + e.scenario_file);
+      }
+      if (const Node* set = sc->Find("set")) {
+        if (!set->IsMap()) sink.Add(set->where, "scenario.set", "expected a mapping of key.path: value, found " + set->Describe());
+        else
+          for (const auto& kv : set->entries) e.scenario_sets.push_back(kv.key + "=" + config::ToFlowYaml(kv.value));
+      }
+      // The scenario's own checks (kestrel_scenario, simulator, the program), now rather than per seed.
+      if (!e.scenario_file.empty() && std::filesystem::is_regular_file(e.scenario_file)) {
+        try {
+          LoadScenarioFile(e.scenario_file, e.scenario_sets);
+        } catch (const ConfigError& err) {
+          for (const auto& d : err.diagnostics()) sink.Add(d);
         }
+      }
+    } else {
+      if (const Node::Entry* set = sc->FindEntry("set"))
+        sink.Add(set->key_where, "scenario.set", "set applies to a scenario file: give scenario.file");
+      e.simulator = p && p->IsScalar() ? p->scalar : "kestrel-uav-ugv-sim";
+      if (e.simulator.find('/') != std::string::npos && p) e.simulator = config::ResolvePath(e.simulator, p->where);
+      if (const Node* a = sc->Find("args")) {
+        if (!a->IsSequence()) sink.Add(a->where, "scenario.args", "expected a list of arguments, found " + a->Describe());
+        else
+          for (const auto& i : a->items) {
+            if (!i.IsScalar()) sink.Add(i.where, "scenario.args", "expected text, found " + i.Describe());
+            else e.simulator_args.push_back(i.scalar);
+          }
+      }
     }
     const Node* s = doc.Find("seeds");
     std::int64_t n = 0;

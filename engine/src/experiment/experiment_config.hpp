@@ -23,10 +23,15 @@ struct ExperimentConfig {
   std::string pipeline;  ///< absolute path of the base pipeline
   // Data: a fixed folder, or a simulator run once per seed.
   std::string dataset_dir;              ///< absolute; "" when simulated
-  std::string simulator;                ///< program (absolute, or a name found next to kestrel or on PATH)
-  std::vector<std::string> simulator_args;
+  std::string simulator;                ///< scenario.program (absolute, or a name found next to kestrel or on PATH)
+  std::vector<std::string> simulator_args;  ///< scenario.args
+  std::string scenario_file;            ///< scenario.file (absolute): run through `kestrel simulate`
+  std::vector<std::string> scenario_sets;   ///< scenario.set as "key.path=value", in file order
   std::vector<long> seeds;              ///< {0} for a fixed data set
   std::string data_key = "data.dir";    ///< the pipeline key that receives the data folder
+  /// When set, data_key receives <data folder>/<data_file> instead (e.g. a bag:
+  /// data_key: data.file, data_file: uav_ugv.bag).
+  std::string data_file;
   std::vector<ExperimentVariant> variants;
   std::string body = "uav";             ///< whose metrics are reported
   std::string frame = "ned";            ///< axes of the tables: ned (N = y, E = x, D = -z of ENU) or enu

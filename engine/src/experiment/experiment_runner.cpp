@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <boost/dll/runtime_symbol_info.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -15,8 +14,10 @@
 #include "experiment/experiment_config.hpp"
 #include "experiment/experiment_tables.hpp"
 #include "experiment/process_pool.hpp"
+#include "experiment/scenario_file.hpp"
 #include "io/atomic_file.hpp"
 #include "plugins/plugin_registry.hpp"
+#include "util/find_program.hpp"
 
 #ifndef KESTREL_VERSION
 #define KESTREL_VERSION "unknown"
@@ -34,29 +35,8 @@ using nlohmann::json;
 
 namespace {
 
-std::string Executable() { return boost::dll::program_location().string(); }
-
-/// A program given by name: next to kestrel first, then on PATH.
-std::string FindProgram(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  fs::path next_to = fs::path(Executable()).parent_path() / name;
-  if (fs::exists(next_to)) return next_to.string();
-  if (const char* path = std::getenv("PATH")) {
-    std::string p = path;
-    std::size_t start = 0;
-    while (start <= p.size()) {
-      const std::size_t colon = p.find(':', start);
-      fs::path candidate = fs::path(p.substr(start, colon - start)) / name;
-      if (fs::exists(candidate)) return candidate.string();
-      if (colon == std::string::npos) break;
-      start = colon + 1;
-    }
-  }
-  throw Error("program '" + name + "' not found next to " + Executable() + " or on PATH");
-}
-
 std::string FiguresScript() {
-  const fs::path exe = Executable();
+  const fs::path exe = ExecutablePath();
   for (const fs::path& p : {exe.parent_path().parent_path() / "share" / "kestrel" / "kestrel_figures.py",
                             fs::path(KESTREL_SOURCE_DIR) / "scripts" / "kestrel_figures.py"})
     if (!p.empty() && fs::exists(p)) return p.string();
@@ -67,8 +47,10 @@ json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv)
   json p;
   p["engine_version"] = KESTREL_VERSION;
   p["git_revision"] = KESTREL_GIT_REVISION;
-  p["kestrel"] = Executable();
+  p["kestrel"] = ExecutablePath();
   p["experiment"] = fs::absolute(e.file).string();
+  if (!e.scenario_file.empty()) p["scenario"] = {{"file", e.scenario_file}, {"set", e.scenario_sets}};
+  else if (!e.simulator.empty()) p["scenario"] = {{"program", e.simulator}, {"args", e.simulator_args}};
   p["command"] = argv;
   try {
     PluginRegistry registry;
@@ -94,6 +76,10 @@ int RunExperiment(const ExperimentOptions& o) {
     ss << in.rdbuf();
     WriteFileAtomically(out + "/experiment.yaml", ss.str());
   }
+  if (!e.scenario_file.empty())  // the scenario as simulated: after extends and scenario.set (the seed varies)
+    WriteFileAtomically(out + "/scenario.resolved.yaml",
+                        "# " + e.scenario_file + " with extends and scenario.set applied; kestrel simulate adds --seed N\n" +
+                            config::ToYaml(LoadScenarioFile(e.scenario_file, e.scenario_sets).tree));
   std::string order;
   for (const auto& v : e.variants) order += v.name + "\n";
   WriteFileAtomically(out + "/variants.txt", order);
@@ -113,15 +99,22 @@ int RunExperiment(const ExperimentOptions& o) {
     return e.dataset_dir.empty() ? out + "/data/seed_" + std::to_string(seed) : e.dataset_dir;
   };
   if (e.dataset_dir.empty()) {
-    const std::string program = FindProgram(e.simulator);
+    // A scenario file goes through `kestrel simulate` (the file names its
+    // simulator); a bare program gets --seed N -o DIR and its arguments.
+    const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : ExecutablePath();
     for (long seed : e.seeds) {
       const std::string dir = data_dir(seed);
       if (fs::exists(dir + "/.done")) continue;
       EnsureDirectory(dir);
       Job j;
       j.name = "simulate seed " + std::to_string(seed);
-      j.argv = {program, "--seed", std::to_string(seed), "-o", dir};
-      j.argv.insert(j.argv.end(), e.simulator_args.begin(), e.simulator_args.end());
+      if (!e.scenario_file.empty()) {
+        j.argv = {program, "simulate", e.scenario_file, "-o", dir, "--seed", std::to_string(seed)};
+        for (const auto& s : e.scenario_sets) j.argv.insert(j.argv.end(), {"--set", s});
+      } else {
+        j.argv = {program, "--seed", std::to_string(seed), "-o", dir};
+        j.argv.insert(j.argv.end(), e.simulator_args.begin(), e.simulator_args.end());
+      }
       j.log_file = dir + "/simulate.log";
       j.on_done = [dir, name = j.name, &failures](int code) {
         if (code == 0) WriteFileAtomically(dir + "/.done", "");
@@ -136,7 +129,7 @@ int RunExperiment(const ExperimentOptions& o) {
   // 2. Runs.
   std::vector<Job> runs;
   int skipped = 0;
-  const std::string kestrel = Executable();
+  const std::string kestrel = ExecutablePath();
   for (const auto& v : e.variants)
     for (long seed : e.seeds) {
       const std::string dir = out + "/runs/" + v.name + "/seed_" + std::to_string(seed);
@@ -150,7 +143,8 @@ int RunExperiment(const ExperimentOptions& o) {
       if (!run.IsMap()) run = config::Node::Map({});
       run.Set("extends", config::Node::Scalar(e.pipeline, {}));
       run.Set("name", config::Node::Scalar(e.name + "_" + v.name + "_seed" + std::to_string(seed), {}));
-      SetAtPath(run, e.data_key, config::Node::Scalar(data_dir(seed), {}));
+      const std::string data = e.data_file.empty() ? data_dir(seed) : data_dir(seed) + "/" + e.data_file;
+      SetAtPath(run, e.data_key, config::Node::Scalar(data, {}));
       WriteFileAtomically(dir + "/run.yaml", "# generated by kestrel experiment " + o.file + ": variant " + v.name +
                                                  ", seed " + std::to_string(seed) + "\n" + config::ToYaml(run));
       Job j;
@@ -158,6 +152,8 @@ int RunExperiment(const ExperimentOptions& o) {
       j.argv = {kestrel, "run", dir + "/run.yaml", "-q", "-o", dir};
       j.log_file = dir + "/log.txt";
       json prov = Provenance(e, j.argv);
+      prov["seed"] = seed;
+      prov["data"] = data_dir(seed);
       auto start = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
       j.on_done = [dir, prov, start, name = j.name, &failures](int code) mutable {
         prov["exit_code"] = code;

@@ -5,8 +5,9 @@
 //
 // OUT/
 //   experiment.yaml                  a copy of the experiment file
+//   scenario.resolved.yaml           with scenario.file: the scenario after extends and scenario.set
 //   variants.txt                     variant order, one per line
-//   data/seed_<n>/                   simulated data (.done when complete)
+//   data/seed_<n>/                   simulated data (simulate.log; .done when complete)
 //   runs/<variant>/seed_<n>/         run.yaml (extends the base pipeline), kestrel's outputs,
 //                                    log.txt, provenance.json, .done when the run succeeded
 //   metrics.csv                      one row per run

@@ -141,10 +141,14 @@ json Root(const PluginRegistry& registry, bool strict) {
 /// A null value means "not given" (defaults apply; in an extends overlay it
 /// removes the key): every property accepts null. In the partial variant
 /// (files with extends:) a plugin section may carry parameters without
-/// repeating `plugin:`, so unknown keys cannot be told from parameters there.
+/// repeating `plugin:`, so unknown keys cannot be told from parameters there;
+/// and any key may be null there, since a null removes a key the base file set
+/// (e.g. `dir: null` when an overlay switches the data source from csv to rosbag).
 void Relax(json& j, bool partial) {
   if (j.is_object()) {
     if (partial) j.erase("unevaluatedProperties");
+    if (partial && j.contains("additionalProperties") && j["additionalProperties"] == false)
+      j["additionalProperties"] = {{"type", "null"}};
     for (auto& [key, value] : j.items()) Relax(value, partial);
     if (j.contains("properties") && j["properties"].is_object())
       for (auto& [name, sub] : j["properties"].items()) sub = json{{"anyOf", json::array({sub, {{"type", "null"}}})}};

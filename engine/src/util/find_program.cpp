@@ -1,0 +1,57 @@
+#include "util/find_program.hpp"
+
+#include <unistd.h>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <cstdlib>
+#include <filesystem>
+
+#include "kestrel/error.hpp"
+
+namespace kestrel {
+namespace fs = std::filesystem;
+
+namespace {
+bool Executable(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+}  // namespace
+
+std::string ExecutablePath() { return boost::dll::program_location().string(); }
+
+std::vector<std::string> ProgramSearchPath() {
+  std::vector<std::string> dirs = {fs::path(ExecutablePath()).parent_path().string()};
+  if (const char* path = std::getenv("PATH")) {
+    const std::string p = path;
+    std::size_t start = 0;
+    while (start <= p.size()) {
+      const std::size_t colon = p.find(':', start);
+      std::string dir = p.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+      dirs.push_back(dir.empty() ? "." : dir);  // an empty entry is the working directory
+      if (colon == std::string::npos) break;
+      start = colon + 1;
+    }
+  }
+  return dirs;
+}
+
+std::string FindProgram(const std::string& name) {
+  if (name.empty()) throw Error("no program given");
+  if (name.find('/') != std::string::npos) {
+    if (!fs::exists(name)) throw Error("program not found: " + name);
+    if (!Executable(name)) throw Error("program is not an executable file: " + name);
+    return name;
+  }
+  const std::vector<std::string> dirs = ProgramSearchPath();
+  for (const auto& d : dirs) {
+    const fs::path candidate = fs::path(d) / name;
+    if (Executable(candidate)) return candidate.string();
+  }
+  std::string list;
+  for (std::size_t i = 1; i < dirs.size(); ++i) list += (i > 1 ? ":" : "") + dirs[i];
+  throw Error("program '" + name + "' not found next to kestrel (in " + dirs[0] + ") or on PATH (" +
+              (list.empty() ? "PATH is empty" : list) + ")");
+}
+
+}  // namespace kestrel
