@@ -16,15 +16,21 @@ set(KESTREL_TEST_DEFINITIONS
   KESTREL_BUNDLED_PLUGIN_DIR="${KESTREL_PLUGIN_BUILD_DIR}"
   KESTREL_TEST_PLUGIN_ROOT="${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
 
-# kestrel_test(<name> <sources>... [LIBS <libs>...] [INCLUDES <dirs>...])
+# kestrel_test(<name> <sources>... [LIBS <libs>...] [INCLUDES <dirs>...] [DEPENDS <targets>...])
+# DEPENDS replaces the default build dependencies (the command, the simulators and
+# every bundled plugin) for a test that runs only some of them.
 function(kestrel_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS;INCLUDES" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;INCLUDES;DEPENDS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE kestrel_internal kestrel_test_support GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE ${KESTREL_TEST_DEFINITIONS})
-  add_dependencies(${name} kestrel_cli kestrel_figure8_sim kestrel_uav_ugv_sim test_plugins csv_source position_prior imu_preintegration
-    uwb_range altimeter hover velocity)
+  if(ARG_DEPENDS)
+    add_dependencies(${name} ${ARG_DEPENDS})
+  else()
+    add_dependencies(${name} kestrel_cli kestrel_figure8_sim kestrel_uav_ugv_sim test_plugins csv_source position_prior
+      imu_preintegration uwb_range altimeter hover velocity)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -32,6 +38,7 @@ kestrel_test(engine_tests
   engine/time_test.cpp
   engine/config_test.cpp
   engine/params_validation_test.cpp
+  engine/params_file_test.cpp
   engine/state_cost_test.cpp
   engine/plugin_loading_test.cpp
   engine/truth_metrics_test.cpp)
@@ -68,6 +75,23 @@ if(TARGET rosbag_source)
     KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}")
 endif()
 
+# The simulator's CSV and bag writers, read back through the csv and rosbag sources
+# (the bag half is skipped when the rosbag source is not built).
+set(SIM_WRITERS_LIBS kestrel_uav_ugv_sim_io)
+set(SIM_WRITERS_DEPENDS csv_source)
+if(TARGET rosbag_source)
+  list(APPEND SIM_WRITERS_LIBS kestrel_rosbag_deps)
+  list(APPEND SIM_WRITERS_DEPENDS rosbag_source)
+endif()
+kestrel_test(sim_tests
+  sim/sim_writers_test.cpp
+  sim/simulator_test.cpp
+  LIBS ${SIM_WRITERS_LIBS}
+  DEPENDS ${SIM_WRITERS_DEPENDS})
+if(TARGET rosbag_source)
+  target_compile_definitions(sim_tests PRIVATE KESTREL_TEST_HAVE_ROSBAG=1)
+endif()
+
 kestrel_test(imu_preintegration_tests
   imu_preintegration/preintegration_test.cpp
   imu_preintegration/imu_factor_test.cpp
@@ -89,6 +113,7 @@ kestrel_test(e2e_tests
   e2e/study_factors_test.cpp
   e2e/robust_loss_test.cpp
   e2e/experiment_test.cpp
+  e2e/simulate_cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
 # The SDK: install, then build and test the out-of-tree examples against it.

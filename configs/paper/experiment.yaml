@@ -1,13 +1,14 @@
 # The study's eight measurement-update combinations (docs/study.md, Table II/III)
 # on the simulated UAV+UGV scenario, over several seeds (each seed simulates a
-# fresh realisation). Run: kestrel experiment configs/paper/experiment.yaml
+# fresh realisation of configs/scenarios/uav_ugv.yaml).
+# Run: kestrel experiment configs/paper/experiment.yaml
 kestrel_experiment: 1
 name: paper
 description: IMU + LiDAR, + UWB, + altimeter, + hover (0.01, 0.05, 0.1 m/s), + velocity, + hover + velocity
-pipeline: ../study/uav_ugv.yaml
-scenario:
-  program: kestrel-uav-ugv-sim
-  args: []
+pipeline: pipeline.yaml                 # IMU + LiDAR + UWB on the simulated bag
+scenario: {file: ../scenarios/uav_ugv.yaml}  # one fresh realisation per seed
+data_key: data.file                     # each run reads <data>/seed_N/uav_ugv.bag
+data_file: uav_ugv.bag
 seeds: {count: 3, first: 1}
 metrics: {body: uav, frame: ned}
 figures: true

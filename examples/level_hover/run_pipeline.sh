@@ -4,7 +4,7 @@
 set -euo pipefail
 kestrel=$1 sim=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
-"$sim" --seed 3 -o "$work/data"
+"$sim" --seed 3 --set output.bag=false --set output.csv=true -o "$work/data"
 "$kestrel" run "$here/pipeline.yaml" --set data.dir="$work/data" -o "$work/out"
 grep -q '"level"' "$work/out/summary.json"
 python3 -c "

@@ -17,7 +17,7 @@ std::string Experiment(const std::string& extra_variant = "") {
   return "kestrel_experiment: 1\n"
          "name: small\n"
          "pipeline: " + std::string(KESTREL_SOURCE_DIR) + "/configs/study/uav_ugv.yaml\n"
-         "scenario: {program: " + std::string(KESTREL_UAV_UGV_SIM_BIN) + ", args: [--duration, '30']}\n"
+         "scenario: {program: " + std::string(KESTREL_UAV_UGV_SIM_BIN) + ", args: [--set, duration=30, --set, output.bag=false, --set, output.csv=true]}\n"
          "seeds: [1, 2]\n"
          "variants:\n"
          "  lidar: {set: {factors.uwb.enabled: false, factors.badger.enabled: false}}\n"

@@ -10,13 +10,17 @@
 namespace kestrel {
 namespace {
 
-const char* kLidarWindows = " --lidar-windows 0 15 37.5 52.5 75 90 112.5 127.5 142 150";
+// The simulator's defaults except LiDAR visibility in fixed blocks (instead of the
+// field of view) and no non-line-of-sight UWB ranges; CSV output.
+const char* kScenario =
+    " --set lidar.visibility=windows --set lidar.windows=[0,15,37.5,52.5,75,90,112.5,127.5,142,150]"
+    " --set uwb.nlos_probability=0 --set output.bag=false --set output.csv=true";
 
 class StudyFactors : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir();
-    const std::string sim = std::string(KESTREL_UAV_UGV_SIM_BIN) + " --seed 5" + kLidarWindows;
+    const std::string sim = std::string(KESTREL_UAV_UGV_SIM_BIN) + " --seed 5" + kScenario;
     auto a = test::RunCommand(sim + " -o " + dir_->File("clean"));
     ASSERT_EQ(a.exit_code, 0) << a.output;
   }

@@ -13,7 +13,9 @@ rm -rf "$work"
 mkdir -p "$exp"
 
 for seed in 1 2; do
-  "$sim" --seed "$seed" --duration 20 --hover-windows 8 13 -o "$exp/data/seed_$seed" > /dev/null
+  "$sim" --seed "$seed" --set duration=20 --set "uav.hover.windows=[13,16]" \
+    --set lidar.visibility=windows --set "lidar.windows=[0,20]" \
+    --set output.bag=false --set output.csv=true -o "$exp/data/seed_$seed" > /dev/null
   "$kestrel" run -q "$src/configs/study/uav_ugv.yaml" --set data.dir="$exp/data/seed_$seed" \
     -o "$exp/runs/baseline/seed_$seed" > "$work/run_baseline_$seed.log" 2>&1
   "$kestrel" run -q "$src/configs/study/uav_ugv.yaml" --set data.dir="$exp/data/seed_$seed" \

@@ -1,0 +1,213 @@
+#include "bag_writer.hpp"
+
+#include "kestrel/error.hpp"
+
+#if KESTREL_SIM_WITH_ROSBAG
+
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/Range.h>
+#include <std_msgs/Bool.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <tuple>
+
+namespace kestrel::sim {
+
+namespace {
+
+ros::Time RosTime(Time t) {
+  return ros::Time(static_cast<std::uint32_t>(t / kNanosPerSecond), static_cast<std::uint32_t>(t % kNanosPerSecond));
+}
+
+std_msgs::Header MakeHeader(const SimStream& s, std::size_t i) {
+  std_msgs::Header h;
+  h.seq = static_cast<std::uint32_t>(i);
+  h.stamp = RosTime(s.stamps[i]);
+  h.frame_id = s.frame_id;
+  return h;
+}
+
+// Row-major 3x3 (sensor_msgs) or the leading 3x3 block of a 6x6 (geometry_msgs), diagonal `var`.
+template <std::size_t N>
+void SetDiagonal3(double var, int stride, boost::array<double, N>* c) {
+  for (int k = 0; k < 3; ++k) (*c)[static_cast<std::size_t>(k * stride + k)] = var;
+}
+
+// Writes sample i of stream s (already checked) to the bag.
+void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
+  const Eigen::VectorXd& v = s.values[i];
+  const ros::Time receive = RosTime(s.stamps[i]);
+  switch (s.kind) {
+    case StreamKind::kImu: {
+      sensor_msgs::Imu m;
+      m.header = MakeHeader(s, i);
+      m.orientation.w = 1.0;
+      m.orientation_covariance[0] = -1.0;  // no orientation estimate
+      m.linear_acceleration.x = v[0];
+      m.linear_acceleration.y = v[1];
+      m.linear_acceleration.z = v[2];
+      m.angular_velocity.x = v[3];
+      m.angular_velocity.y = v[4];
+      m.angular_velocity.z = v[5];
+      SetDiagonal3(s.sigma * s.sigma, 3, &m.linear_acceleration_covariance);
+      SetDiagonal3(s.sigma2 * s.sigma2, 3, &m.angular_velocity_covariance);
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kPose: {
+      geometry_msgs::PoseStamped m;
+      m.header = MakeHeader(s, i);
+      m.pose.position.x = v[0];
+      m.pose.position.y = v[1];
+      m.pose.position.z = v[2];
+      m.pose.orientation.x = v[3];
+      m.pose.orientation.y = v[4];
+      m.pose.orientation.z = v[5];
+      m.pose.orientation.w = v[6];
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kOdometry: {
+      nav_msgs::Odometry m;
+      m.header = MakeHeader(s, i);
+      m.child_frame_id = s.child_frame_id;
+      m.pose.pose.position.x = v[0];
+      m.pose.pose.position.y = v[1];
+      m.pose.pose.position.z = v[2];
+      m.pose.pose.orientation.x = v[3];
+      m.pose.pose.orientation.y = v[4];
+      m.pose.pose.orientation.z = v[5];
+      m.pose.pose.orientation.w = v[6];
+      SetDiagonal3(s.sigma * s.sigma, 6, &m.pose.covariance);  // rotation block and twist: 0
+      m.twist.twist.linear.x = v[7];
+      m.twist.twist.linear.y = v[8];
+      m.twist.twist.linear.z = v[9];
+      m.twist.twist.angular.x = v[10];
+      m.twist.twist.angular.y = v[11];
+      m.twist.twist.angular.z = v[12];
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kPosition: {
+      geometry_msgs::PointStamped m;
+      m.header = MakeHeader(s, i);
+      m.point.x = v[0];
+      m.point.y = v[1];
+      m.point.z = v[2];
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kRange: {
+      sensor_msgs::Range m;
+      m.header = MakeHeader(s, i);
+      m.radiation_type = s.radiation_type;
+      m.field_of_view = static_cast<float>(s.field_of_view);
+      m.min_range = static_cast<float>(s.min_range);
+      m.max_range = static_cast<float>(s.max_range);
+      m.range = static_cast<float>(v[0]);
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kVelocity: {
+      geometry_msgs::TwistStamped m;
+      m.header = MakeHeader(s, i);
+      m.twist.linear.x = v[0];
+      m.twist.linear.y = v[1];
+      m.twist.linear.z = v[2];
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kFlag: {
+      std_msgs::Bool m;
+      m.data = v[0] != 0.0;
+      bag->write(s.topic, receive, m);
+      break;
+    }
+    case StreamKind::kBias: break;  // refused by WriteBag
+  }
+}
+
+// Removes the temporary bag (only a regular file: never what else may sit under that name).
+void RemoveTemporary(const std::string& tmp) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(tmp, ec)) std::filesystem::remove(tmp, ec);
+}
+
+// What cannot go into a bag, beyond CheckStream.
+void CheckForBag(const SimStream& s, const std::string& path) {
+  const std::string who = path + ": stream '" + s.name + "' (" + KindName(s.kind) + ", topic '" + s.topic + "')";
+  if (s.kind == StreamKind::kBias) throw Error(who + ": bias streams have no ROS message; set in_bag = false");
+  if (s.topic.empty()) throw Error(who + ": no topic name");
+  constexpr Time kMax = static_cast<Time>(std::numeric_limits<std::uint32_t>::max()) * kNanosPerSecond;
+  if (!s.stamps.empty() && (s.stamps.front() <= 0 || s.stamps.back() > kMax))
+    throw Error(who + ": stamps must be in (0, 2^32) s for ROS time; got " + FormatSeconds(s.stamps.front()) +
+                " .. " + FormatSeconds(s.stamps.back()) + " s");
+}
+
+}  // namespace
+
+bool BagSupported() { return true; }
+
+void WriteBag(const SimData& data, const std::string& path) {
+  namespace fs = std::filesystem;
+  // Every sample to write, in stamp order (equal stamps in stream order).
+  std::vector<std::tuple<Time, std::size_t, std::size_t>> order;  // stamp, stream, sample
+  for (std::size_t k = 0; k < data.streams.size(); ++k) {
+    const SimStream& s = data.streams[k];
+    if (!s.in_bag) continue;
+    CheckStream(s, path);
+    CheckForBag(s, path);
+    for (std::size_t i = 0; i < s.stamps.size(); ++i) order.emplace_back(s.stamps[i], k, i);
+  }
+  std::sort(order.begin(), order.end());
+
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    fs::create_directories(parent, ec);
+    if (ec || !fs::is_directory(parent))
+      throw Error(path + ": cannot create the folder " + parent.string() + ": " + ec.message());
+  }
+  const std::string tmp = path + ".tmp";
+  try {
+    rosbag::Bag bag;
+    bag.open(tmp, rosbag::bagmode::Write);
+    bag.setCompression(rosbag::compression::Uncompressed);
+    for (const auto& [t, k, i] : order) WriteSample(data.streams[k], i, &bag);
+    bag.close();  // writes the index: only now is the file a complete bag
+  } catch (const std::exception& e) {
+    RemoveTemporary(tmp);
+    throw Error(path + ": cannot write the bag (" + tmp + "): " + e.what());
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    RemoveTemporary(tmp);
+    throw Error(path + ": cannot rename the finished bag " + tmp + " to it: " + ec.message());
+  }
+}
+
+}  // namespace kestrel::sim
+
+#else  // built without librosbag_storage
+
+namespace kestrel::sim {
+
+bool BagSupported() { return false; }
+
+void WriteBag(const SimData&, const std::string& path) {
+  throw Error(path + ": this build has no ROS bag support (librosbag_storage was not found when it was "
+                     "configured): install librosbag-storage-dev libroscpp-core-dev libstd-msgs-dev "
+                     "libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev (scripts/install-deps.sh) and "
+                     "rebuild");
+}
+
+}  // namespace kestrel::sim
+
+#endif

@@ -1,0 +1,56 @@
+#include "sim_streams.hpp"
+
+#include <cmath>
+
+#include "kestrel/error.hpp"
+
+namespace kestrel::sim {
+
+int ValueCount(StreamKind kind) {
+  switch (kind) {
+    case StreamKind::kImu: return 6;
+    case StreamKind::kPose: return 7;
+    case StreamKind::kOdometry: return 13;
+    case StreamKind::kPosition: return 3;
+    case StreamKind::kRange: return 1;
+    case StreamKind::kVelocity: return 3;
+    case StreamKind::kFlag: return 1;
+    case StreamKind::kBias: return 6;
+  }
+  return 0;
+}
+
+const char* KindName(StreamKind kind) {
+  switch (kind) {
+    case StreamKind::kImu: return "imu";
+    case StreamKind::kPose: return "pose";
+    case StreamKind::kOdometry: return "odometry";
+    case StreamKind::kPosition: return "position";
+    case StreamKind::kRange: return "range";
+    case StreamKind::kVelocity: return "velocity";
+    case StreamKind::kFlag: return "flag";
+    case StreamKind::kBias: return "bias";
+  }
+  return "?";
+}
+
+void CheckStream(const SimStream& s, const std::string& file) {
+  const std::string who = file + ": stream '" + s.name + "' (" + KindName(s.kind) + ")";
+  if (s.stamps.size() != s.values.size())
+    throw Error(who + ": " + std::to_string(s.stamps.size()) + " stamps but " + std::to_string(s.values.size()) +
+                " samples");
+  const Eigen::Index n = ValueCount(s.kind);
+  for (std::size_t i = 0; i < s.stamps.size(); ++i) {
+    const std::string at = who + " sample " + std::to_string(i) + " at " + FormatSeconds(s.stamps[i]) + " s: ";
+    if (i > 0 && s.stamps[i] <= s.stamps[i - 1])
+      throw Error(at + "stamp is not after the previous sample's (" + FormatSeconds(s.stamps[i - 1]) + " s)");
+    const Eigen::VectorXd& v = s.values[i];
+    if (v.size() != n)
+      throw Error(at + std::to_string(v.size()) + " values, expected " + std::to_string(n));
+    if (!v.allFinite()) throw Error(at + "a value is NaN or Inf");
+    if (s.kind == StreamKind::kFlag && v[0] != 0.0 && v[0] != 1.0)
+      throw Error(at + "flag value is " + std::to_string(v[0]) + ", expected 0 or 1");
+  }
+}
+
+}  // namespace kestrel::sim
