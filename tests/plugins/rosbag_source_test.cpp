@@ -4,6 +4,8 @@
 // round trip through `kestrel run` (CSV pipeline vs the same data in a bag).
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -616,6 +618,35 @@ TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
     EXPECT_EQ(ta[k][0], tb[k][0]) << "row " << k;  // the same stamps, as text
     for (int c = 1; c < 8; ++c) EXPECT_NEAR(std::stod(ta[k][c]), std::stod(tb[k][c]), 1e-9) << "row " << k;
   }
+}
+
+// The simulator's own bag (kestrel simulate, both outputs) and its CSV export give
+// identical results through the study pipeline with every factor on: the same
+// estimates, to the printed digit, and the same summary numbers.
+TEST_F(RosbagSourceTest, StudyPipelineOnTheSimulatorsBagEqualsItsCsvExport) {
+  const std::string src = KESTREL_SOURCE_DIR;
+  auto sim = test::RunCommand(std::string(KESTREL_BIN) + " simulate " + src +
+                              "/configs/scenarios/uav_ugv.yaml --csv --seed 6 --set duration=45 -o " +
+                              dir_.File("sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string all = " --set factors.altimeter.enabled=true --set factors.hover.enabled=true"
+                          " --set factors.velocity.enabled=true -q";
+  auto csv_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + src + "/configs/study/uav_ugv.yaml --set data.dir=" +
+                                  dir_.File("sim") + all + " -o " + dir_.File("out_csv"));
+  ASSERT_EQ(csv_run.exit_code, 0) << csv_run.output;
+  auto bag_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + src + "/configs/study/uav_ugv_bag.yaml --set data.file=" +
+                                  dir_.File("sim/uav_ugv.bag") + all + " -o " + dir_.File("out_bag"));
+  ASSERT_EQ(bag_run.exit_code, 0) << bag_run.output;
+  for (const char* f : {"trajectory_uav.tum", "trajectory_ugv.tum", "states_uav.csv"}) {
+    const std::string a = test::ReadText(dir_.File(std::string("out_csv/") + f));
+    EXPECT_GT(a.size(), 1000u) << f;
+    EXPECT_EQ(a, test::ReadText(dir_.File(std::string("out_bag/") + f))) << f;
+  }
+  auto metrics = [&](const std::string& out) {
+    auto j = nlohmann::json::parse(test::ReadText(dir_.File(out + "/summary.json")));
+    return j["bodies"]["uav"]["metrics"].dump() + j["factors"].dump();
+  };
+  EXPECT_EQ(metrics("out_csv"), metrics("out_bag"));
 }
 
 }  // namespace
