@@ -1,4 +1,5 @@
-# The study's set-up on simulated data (kestrel-uav-ugv-sim): a UAV flying
+# The study's set-up on simulated data (kestrel simulate configs/scenarios/uav_ugv.yaml
+# --csv; docs/simulator.md): a UAV flying
 # about 2 m above a UGV, with IMU, gappy LiDAR detections of the UAV by the
 # UGV, UWB ranges UAV-UGV, the UGV's own odometry, an altimeter, visual-odometry
 # velocity and the autopilot's hover flag. Altimeter, hover and velocity are
@@ -9,7 +10,7 @@ description: IMU + LiDAR + UWB (UGV position variables with odometry priors)
 
 data:
   source: csv
-  dir: ../../examples/uav_ugv/data      # kestrel-uav-ugv-sim -o examples/uav_ugv/data
+  dir: ../../examples/uav_ugv/data      # kestrel simulate configs/scenarios/uav_ugv.yaml --csv -o examples/uav_ugv/data
   topics:
     /uav/imu:             {file: uav_imu.csv,     type: imu}
     /uav/truth:           {file: uav_truth.csv,   type: pose}
