@@ -200,6 +200,14 @@ TEST(Simulate, ExperimentWithAScenarioFile) {
   const std::string resolved = test::ReadText(dir.File("out/scenario.resolved.yaml"));
   EXPECT_NE(resolved.find("duration: 15"), std::string::npos) << resolved;
   EXPECT_NE(resolved.find("rate_hz: 5"), std::string::npos) << resolved;
+
+  // --seeds 2 replaces the file's seeds with 1 and 2.
+  r = test::RunCommand(Kestrel() + " experiment -q " + dir.File("exp/exp.yaml") + " -j 1 --seeds 2 -o " +
+                       dir.File("out2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir.File("out2/runs/base/seed_1/.done")));
+  EXPECT_TRUE(fs::exists(dir.File("out2/runs/base/seed_2/.done")));
+  EXPECT_FALSE(fs::exists(dir.File("out2/runs/base/seed_4")));
 }
 
 TEST(Simulate, ExperimentScenarioFileErrors) {

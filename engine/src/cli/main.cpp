@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("-j,--jobs", exp.parallel, "runs in parallel (default: the number of cores)");
   exp_cmd->add_option("-o,--output", exp.output_dir, "output folder (default results/<name>)");
   exp_cmd->add_flag("-q,--quiet", exp.quiet, "no progress bar");
+  exp_cmd->add_option("--seeds", exp.seeds, "run seeds 1..N instead of the file's seeds (simulated scenarios)")
+      ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
   sim.has_seed = seed_opt->count() > 0;

@@ -66,7 +66,13 @@ json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv)
 }  // namespace
 
 int RunExperiment(const ExperimentOptions& o) {
-  const ExperimentConfig e = LoadExperiment(o.file);
+  ExperimentConfig e = LoadExperiment(o.file);
+  if (o.seeds > 0) {
+    if (!e.dataset_dir.empty())
+      throw Error(o.file + ": --seeds needs a simulated scenario; this experiment reads one data set (dataset:)");
+    e.seeds.clear();
+    for (long s = 1; s <= o.seeds; ++s) e.seeds.push_back(s);
+  }
   const std::string out = fs::absolute(o.output_dir.empty() ? "results/" + e.name : o.output_dir).lexically_normal().string();
   const int parallel = o.parallel > 0 ? o.parallel : std::max(1u, std::thread::hardware_concurrency());
   EnsureDirectory(out);

@@ -24,6 +24,8 @@ struct ExperimentOptions {
   std::string output_dir;  ///< default results/<name>
   int parallel = 0;        ///< 0: the number of cores
   bool quiet = false;
+  /// > 0: seeds 1..seeds instead of the file's `seeds:` (simulated scenarios only).
+  long seeds = 0;
 };
 
 /// Returns the process exit code: 0 when every run succeeded, 3 when some failed.
