@@ -130,3 +130,7 @@ add_test(NAME figures_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/figures_smoke.sh $<TARGET_FILE:kestrel_cli> $<TARGET_FILE:kestrel_uav_ugv_sim>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures_work)
 set_tests_properties(figures_smoke PROPERTIES TIMEOUT 300)
+
+# docs/simulator.md's scenario reference equals kestrel-uav-ugv-sim --markdown.
+add_test(NAME simulator_docs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/simulator_docs.sh $<TARGET_FILE:kestrel_uav_ugv_sim> ${PROJECT_SOURCE_DIR})
