@@ -231,6 +231,9 @@ class Run:
         st = read_csv(os.path.join(run_dir, f"states_{BODY}.csv"),
                       ["t", "px", "py", "pz", "qx", "qy", "qz", "qw"])
         ddir = truth_dir(exp, seed, run_dir)
+        if not os.path.isfile(os.path.join(ddir, f"{BODY}_truth.csv")):
+            raise ValueError(f"no {BODY}_truth.csv in {ddir}: the figures read truth from the CSV layout "
+                             "(a scenario that writes only a bag: add output.csv: true to the scenario's set:)")
         tr = read_csv(os.path.join(ddir, f"{BODY}_truth.csv"),
                       ["t", "x", "y", "z", "qx", "qy", "qz", "qw"])
         if len(tr["t"]) < 2:

@@ -6,7 +6,9 @@ kestrel_experiment: 1
 name: paper
 description: IMU + LiDAR, + UWB, + altimeter, + hover (0.01, 0.05, 0.1 m/s), + velocity, + hover + velocity
 pipeline: pipeline.yaml                 # IMU + LiDAR + UWB on the simulated bag
-scenario: {file: ../scenarios/uav_ugv.yaml}  # one fresh realisation per seed
+scenario:                               # one fresh realisation per seed
+  file: ../scenarios/uav_ugv.yaml
+  set: {output.csv: true}               # the bag for the runs, CSV truth for the figures
 data_key: data.file                     # each run reads <data>/seed_N/uav_ugv.bag
 data_file: uav_ugv.bag
 seeds: {count: 3, first: 1}
