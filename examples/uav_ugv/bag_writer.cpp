@@ -40,6 +40,23 @@ void SetDiagonal3(double var, int stride, boost::array<double, N>* c) {
   for (int k = 0; k < 3; ++k) (*c)[static_cast<std::size_t>(k * stride + k)] = var;
 }
 
+// v[at], v[at + 1], v[at + 2] into a message's x, y, z (Point, Vector3).
+template <typename Xyz>
+void SetXyz(const Eigen::VectorXd& v, int at, Xyz* m) {
+  m->x = v[at];
+  m->y = v[at + 1];
+  m->z = v[at + 2];
+}
+
+// Position v[0..2] and quaternion v[3..6] (x y z w) into a geometry_msgs/Pose.
+void SetPose(const Eigen::VectorXd& v, geometry_msgs::Pose* m) {
+  SetXyz(v, 0, &m->position);
+  m->orientation.x = v[3];
+  m->orientation.y = v[4];
+  m->orientation.z = v[5];
+  m->orientation.w = v[6];
+}
+
 // Writes sample i of stream s (already checked) to the bag.
 void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
   const Eigen::VectorXd& v = s.values[i];
@@ -50,12 +67,8 @@ void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
       m.header = MakeHeader(s, i);
       m.orientation.w = 1.0;
       m.orientation_covariance[0] = -1.0;  // no orientation estimate
-      m.linear_acceleration.x = v[0];
-      m.linear_acceleration.y = v[1];
-      m.linear_acceleration.z = v[2];
-      m.angular_velocity.x = v[3];
-      m.angular_velocity.y = v[4];
-      m.angular_velocity.z = v[5];
+      SetXyz(v, 0, &m.linear_acceleration);
+      SetXyz(v, 3, &m.angular_velocity);
       SetDiagonal3(s.sigma * s.sigma, 3, &m.linear_acceleration_covariance);
       SetDiagonal3(s.sigma2 * s.sigma2, 3, &m.angular_velocity_covariance);
       bag->write(s.topic, receive, m);
@@ -64,13 +77,7 @@ void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
     case StreamKind::kPose: {
       geometry_msgs::PoseStamped m;
       m.header = MakeHeader(s, i);
-      m.pose.position.x = v[0];
-      m.pose.position.y = v[1];
-      m.pose.position.z = v[2];
-      m.pose.orientation.x = v[3];
-      m.pose.orientation.y = v[4];
-      m.pose.orientation.z = v[5];
-      m.pose.orientation.w = v[6];
+      SetPose(v, &m.pose);
       bag->write(s.topic, receive, m);
       break;
     }
@@ -78,29 +85,17 @@ void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
       nav_msgs::Odometry m;
       m.header = MakeHeader(s, i);
       m.child_frame_id = s.child_frame_id;
-      m.pose.pose.position.x = v[0];
-      m.pose.pose.position.y = v[1];
-      m.pose.pose.position.z = v[2];
-      m.pose.pose.orientation.x = v[3];
-      m.pose.pose.orientation.y = v[4];
-      m.pose.pose.orientation.z = v[5];
-      m.pose.pose.orientation.w = v[6];
+      SetPose(v, &m.pose.pose);
       SetDiagonal3(s.sigma * s.sigma, 6, &m.pose.covariance);  // rotation block and twist: 0
-      m.twist.twist.linear.x = v[7];
-      m.twist.twist.linear.y = v[8];
-      m.twist.twist.linear.z = v[9];
-      m.twist.twist.angular.x = v[10];
-      m.twist.twist.angular.y = v[11];
-      m.twist.twist.angular.z = v[12];
+      SetXyz(v, 7, &m.twist.twist.linear);
+      SetXyz(v, 10, &m.twist.twist.angular);
       bag->write(s.topic, receive, m);
       break;
     }
     case StreamKind::kPosition: {
       geometry_msgs::PointStamped m;
       m.header = MakeHeader(s, i);
-      m.point.x = v[0];
-      m.point.y = v[1];
-      m.point.z = v[2];
+      SetXyz(v, 0, &m.point);
       bag->write(s.topic, receive, m);
       break;
     }
@@ -118,9 +113,7 @@ void WriteSample(const SimStream& s, std::size_t i, rosbag::Bag* bag) {
     case StreamKind::kVelocity: {
       geometry_msgs::TwistStamped m;
       m.header = MakeHeader(s, i);
-      m.twist.linear.x = v[0];
-      m.twist.linear.y = v[1];
-      m.twist.linear.z = v[2];
+      SetXyz(v, 0, &m.twist.linear);
       bag->write(s.topic, receive, m);
       break;
     }

@@ -1,7 +1,5 @@
 #include "csv_writer.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <set>
 
 #include "io/atomic_file.hpp"
@@ -28,14 +26,7 @@ const char* Header(StreamKind kind) {
 // Appends ",v" for values[from, to), each as the shortest decimal that reads
 // back as the same double: a CSV run sees exactly the values the bag holds.
 void AppendValues(const Eigen::VectorXd& v, int from, int to, std::string* out) {
-  char buf[40];
-  for (int k = from; k < to; ++k) {
-    for (int precision = 1; precision <= 17; ++precision) {
-      std::snprintf(buf, sizeof buf, ",%.*g", precision, v[k]);
-      if (std::strtod(buf + 1, nullptr) == v[k]) break;
-    }
-    *out += buf;
-  }
+  for (int k = from; k < to; ++k) *out += "," + ShortestDecimal(v[k]);
 }
 
 // One row without the stamp, in the layout of csv_writer.hpp.

@@ -149,17 +149,10 @@ SimData Simulate(const ScenarioSpec& sp) {
   {
     const auto& im = sp.imu;
     const double dt = 1.0 / im.rate_hz;
-    SimStream imu;
-    imu.name = "uav_imu";
-    imu.topic = "/uav/imu";
-    imu.kind = StreamKind::kImu;
-    imu.frame_id = "uav/imu";
+    SimStream imu = NewStream("uav_imu", "/uav/imu", StreamKind::kImu, "uav/imu");
     imu.sigma = im.accel_noise / std::sqrt(dt);
     imu.sigma2 = im.gyro_noise / std::sqrt(dt);
-    SimStream bias;
-    bias.name = "uav_truth_bias";
-    bias.topic = "/uav/truth/imu_bias";
-    bias.kind = StreamKind::kBias;
+    SimStream bias = NewStream("uav_truth_bias", "/uav/truth/imu_bias", StreamKind::kBias, "");
     bias.in_bag = false;
     Rng noise(sp.seed, kImuNoise), walk(sp.seed, kImuBiasWalk), turn_on(sp.seed, kImuTurnOn);
     Eigen::Vector3d ba = im.accel_bias + turn_on.Normal3(im.accel_bias_sigma);
@@ -197,11 +190,7 @@ SimData Simulate(const ScenarioSpec& sp) {
 
   // UGV odometry: truth + drift + white noise; twist in the body frame.
   {
-    SimStream s;
-    s.name = "ugv_odom";
-    s.topic = "/ugv/odom";
-    s.kind = StreamKind::kOdometry;
-    s.frame_id = "odom";
+    SimStream s = NewStream("ugv_odom", "/ugv/odom", StreamKind::kOdometry, "odom");
     s.child_frame_id = "ugv/base_link";
     s.sigma = sp.odometry.sigma;
     Rng rng(sp.seed, kOdomNoise);
@@ -227,11 +216,7 @@ SimData Simulate(const ScenarioSpec& sp) {
   // the LiDAR frame and put in the world through the UGV's drifting odometry.
   {
     const auto& li = sp.lidar;
-    SimStream s;
-    s.name = "lidar";
-    s.topic = "/ugv/lidar/uav";
-    s.kind = StreamKind::kPosition;
-    s.frame_id = "odom";
+    SimStream s = NewStream("lidar", "/ugv/lidar/uav", StreamKind::kPosition, "odom");
     s.sigma = li.sigma;
     Rng rng(sp.seed, kLidar);
     IntervalCollector visible(static_cast<Time>(std::llround(1e9 / li.rate_hz)));
@@ -240,7 +225,8 @@ SimData Simulate(const ScenarioSpec& sp) {
     Eigen::Matrix3d R_o;
     ForEachSample(sp, li.rate_hz, [&](Time stamp, double t) {
       const Eigen::Matrix3d R = sc.UgvRotation(t);
-      const Eigen::Vector3d mount_W = sc.UgvPosition(t) + R * li.mount;
+      const Eigen::Vector3d p_ugv = sc.UgvPosition(t);
+      const Eigen::Vector3d mount_W = p_ugv + R * li.mount;
       const Eigen::Vector3d rel = R.transpose() * (sc.UavPosition(t) - mount_W);  // LiDAR frame
       bool in_view;
       if (li.visibility == "windows") {
@@ -260,7 +246,7 @@ SimData Simulate(const ScenarioSpec& sp) {
       n_visible += in_view;
       visible.Sample(stamp, in_view);
       if (!in_view || !detected) return;
-      drift.Apply(t, sc.UgvPosition(t), R, &p_o, &R_o);
+      drift.Apply(t, p_ugv, R, &p_o, &R_o);
       const Eigen::Vector3d p = p_o + R_o * (li.mount + measured);
       s.Add(stamp, Vec({p.x(), p.y(), p.z()}));
     });
@@ -281,11 +267,7 @@ SimData Simulate(const ScenarioSpec& sp) {
   // (a positive, exponentially distributed excess path length).
   {
     const auto& u = sp.uwb;
-    SimStream s;
-    s.name = "uwb";
-    s.topic = "/uwb/range";
-    s.kind = StreamKind::kRange;
-    s.frame_id = "uav/uwb";
+    SimStream s = NewStream("uwb", "/uwb/range", StreamKind::kRange, "uav/uwb");
     s.sigma = u.sigma;
     s.radiation_type = 1;
     s.min_range = 0.0;
@@ -310,11 +292,7 @@ SimData Simulate(const ScenarioSpec& sp) {
 
   // Altimeter: height above the flat floor z = 0.
   {
-    SimStream s;
-    s.name = "altimeter";
-    s.topic = "/uav/altimeter";
-    s.kind = StreamKind::kRange;
-    s.frame_id = "uav/altimeter";
+    SimStream s = NewStream("altimeter", "/uav/altimeter", StreamKind::kRange, "uav/altimeter");
     s.sigma = sp.altimeter.sigma;
     s.radiation_type = 1;
     s.field_of_view = 0.04;
@@ -330,11 +308,7 @@ SimData Simulate(const ScenarioSpec& sp) {
 
   // Visual-odometry velocity in the body frame.
   {
-    SimStream s;
-    s.name = "vo_velocity";
-    s.topic = "/uav/vo/velocity";
-    s.kind = StreamKind::kVelocity;
-    s.frame_id = "uav/base_link";
+    SimStream s = NewStream("vo_velocity", "/uav/vo/velocity", StreamKind::kVelocity, "uav/base_link");
     s.sigma = sp.vo.sigma;
     Rng rng(sp.seed, kVo);
     ForEachSample(sp, sp.vo.rate_hz, [&](Time stamp, double t) {
@@ -347,10 +321,7 @@ SimData Simulate(const ScenarioSpec& sp) {
   // The autopilot's hover report: late by `latency`, each report wrong with `false_rate`.
   {
     const auto& h = sp.hover_flag;
-    SimStream s;
-    s.name = "hover";
-    s.topic = "/uav/autopilot/hover";
-    s.kind = StreamKind::kFlag;
+    SimStream s = NewStream("hover", "/uav/autopilot/hover", StreamKind::kFlag, "");
     Rng rng(sp.seed, kHover);
     long on_count = 0, wrong = 0;
     ForEachSample(sp, h.rate_hz, [&](Time stamp, double t) {

@@ -1,10 +1,17 @@
 #include "sim_streams.hpp"
 
+#include <charconv>
 #include <cmath>
 
 #include "kestrel/error.hpp"
 
 namespace kestrel::sim {
+
+std::string ShortestDecimal(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
+  return std::string(buf, r.ptr);
+}
 
 int ValueCount(StreamKind kind) {
   switch (kind) {

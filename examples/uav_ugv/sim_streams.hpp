@@ -29,6 +29,11 @@ enum class StreamKind {
   kBias,      ///< bax bay baz bgx bgy bgz (true IMU biases; CSV only, in_bag = false)
 };
 
+/// The shortest decimal text that reads back as the same double ("150", "0.1",
+/// "1e-05"): what the CSV files and the resolved scenario print, so that what
+/// is read back is exactly what was simulated.
+std::string ShortestDecimal(double v);
+
 /// Number of values per sample for `kind` (6, 7, 13, 3, 1, 3, 1, 6).
 int ValueCount(StreamKind kind);
 

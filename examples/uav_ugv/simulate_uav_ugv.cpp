@@ -10,9 +10,6 @@
 // scenario (OUT/scenario.yaml: rerunning it gives the same data) and
 // OUT/simulation.json (counts and statistics of the realisation).
 #include <CLI/CLI.hpp>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -31,19 +28,6 @@ namespace {
 
 using namespace kestrel;
 
-std::string Number(double v) {
-  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  // Shortest text that reads back the same.
-  for (int p = 1; p <= 17; ++p) {
-    char s[32];
-    std::snprintf(s, sizeof s, "%.*g", p, v);
-    if (std::strtod(s, nullptr) == v) return s;
-  }
-  return buf;
-}
-
 /// The validated values as YAML, in schema order.
 void EmitYaml(const Params& p, const ParamSchema& schema, int indent, std::ostringstream& out) {
   const std::string pad(static_cast<std::size_t>(indent), ' ');
@@ -54,10 +38,10 @@ void EmitYaml(const Params& p, const ParamSchema& schema, int indent, std::ostri
     switch (v.type) {
       case ParamType::kBool: out << " " << (v.b ? "true" : "false") << "\n"; break;
       case ParamType::kInt: out << " " << v.i << "\n"; break;
-      case ParamType::kDouble: out << " " << Number(v.d) << "\n"; break;
+      case ParamType::kDouble: out << " " << sim::ShortestDecimal(v.d) << "\n"; break;
       case ParamType::kVector: {
         out << " [";
-        for (std::size_t i = 0; i < v.vec.size(); ++i) out << (i ? ", " : "") << Number(v.vec[i]);
+        for (std::size_t i = 0; i < v.vec.size(); ++i) out << (i ? ", " : "") << sim::ShortestDecimal(v.vec[i]);
         out << "]\n";
         break;
       }
@@ -73,13 +57,13 @@ void EmitYaml(const Params& p, const ParamSchema& schema, int indent, std::ostri
 std::string Json(const sim::SimData& data, const sim::ScenarioSpec& sp) {
   std::ostringstream j;
   j << "{\n  \"simulator\": \"kestrel-uav-ugv-sim\",\n  \"seed\": " << sp.seed
-    << ",\n  \"duration_s\": " << Number(sp.duration) << ",\n  \"streams\": {";
+    << ",\n  \"duration_s\": " << sim::ShortestDecimal(sp.duration) << ",\n  \"streams\": {";
   for (std::size_t i = 0; i < data.streams.size(); ++i)
     j << (i ? ",\n" : "\n") << "    \"" << data.streams[i].name << "\": {\"topic\": \"" << data.streams[i].topic
       << "\", \"samples\": " << data.streams[i].stamps.size() << "}";
   j << "\n  },\n  \"facts\": {";
   for (std::size_t i = 0; i < data.facts.size(); ++i)
-    j << (i ? ",\n" : "\n") << "    \"" << data.facts[i].first << "\": " << Number(data.facts[i].second);
+    j << (i ? ",\n" : "\n") << "    \"" << data.facts[i].first << "\": " << sim::ShortestDecimal(data.facts[i].second);
   j << "\n  }\n}\n";
   return j.str();
 }
@@ -128,13 +112,13 @@ int main(int argc, char** argv) {
     if (spec.output.bag) sim::WriteBag(data, out + "/" + spec.output.bag_name);
     WriteFileAtomically(out + "/simulation.json", Json(data, spec));
 
-    std::cout << "wrote " << Number(spec.duration) << " s (seed " << spec.seed << ") to " << out << ":";
+    std::cout << "wrote " << sim::ShortestDecimal(spec.duration) << " s (seed " << spec.seed << ") to " << out << ":";
     if (spec.output.bag) std::cout << " " << spec.output.bag_name;
     if (spec.output.csv) std::cout << (spec.output.bag ? " +" : "") << " CSV";
     std::cout << "\n ";
     for (const auto& s : data.streams) std::cout << " " << s.name << " " << s.stamps.size();
     std::cout << "\n ";
-    for (const auto& f : data.facts) std::cout << " " << f.first << " " << Number(f.second);
+    for (const auto& f : data.facts) std::cout << " " << f.first << " " << sim::ShortestDecimal(f.second);
     std::cout << "\n";
     for (const auto& s : data.streams)
       if (s.stamps.empty())

@@ -31,11 +31,9 @@ struct SimulateOptions {
   bool csv = false;                    ///< adds --set output.csv=true
 };
 
-/// The simulator's arguments after its program:
-/// SCENARIO -o OUT [--seed N] [--set k=v]... [--set output.csv=true].
-std::vector<std::string> SimulatorArguments(const SimulateOptions& options);
 /// Checks the scenario file (kestrel_scenario: 1, simulator:), finds the
-/// simulator program and runs it with SimulatorArguments(), standard streams
+/// simulator program and runs it as PROGRAM SCENARIO -o OUT [--seed N]
+/// [--set k=v]... [--set output.csv=true], standard streams
 /// inherited. Returns its exit status (128 + N when killed by signal N).
 int Simulate(const SimulateOptions& options);
 

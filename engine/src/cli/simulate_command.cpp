@@ -18,21 +18,14 @@ extern char** environ;
 
 namespace kestrel::cli {
 
-std::vector<std::string> SimulatorArguments(const SimulateOptions& o) {
-  std::vector<std::string> args = {o.scenario, "-o", o.output_dir};
-  if (o.has_seed) args.insert(args.end(), {"--seed", std::to_string(o.seed)});
-  for (const auto& s : o.overrides) args.insert(args.end(), {"--set", s});
-  if (o.csv) args.insert(args.end(), {"--set", "output.csv=true"});
-  return args;
-}
-
 int Simulate(const SimulateOptions& o) {
   std::vector<std::string> overrides = o.overrides;
   if (o.csv) overrides.push_back("output.csv=true");
   const ScenarioFile scenario = LoadScenarioFile(o.scenario, overrides);
 
-  std::vector<std::string> argv = SimulatorArguments(o);
-  argv.insert(argv.begin(), scenario.program);
+  std::vector<std::string> argv = {scenario.program, o.scenario, "-o", o.output_dir};
+  if (o.has_seed) argv.insert(argv.end(), {"--seed", std::to_string(o.seed)});
+  for (const auto& s : overrides) argv.insert(argv.end(), {"--set", s});
   std::vector<char*> cargv;
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);

@@ -253,6 +253,16 @@ void ApplyOverride(Node& root, const std::string& assignment) {
   }
 }
 
+void ApplyOverrides(Node& root, const std::vector<std::string>& assignments, DiagnosticSink& sink) {
+  for (const auto& a : assignments) {
+    try {
+      ApplyOverride(root, a);
+    } catch (const ConfigError& e) {
+      for (const auto& d : e.diagnostics()) sink.Add(d);
+    }
+  }
+}
+
 namespace {
 void Emit(YAML::Emitter& out, const Node& n, bool flow = false) {
   switch (n.kind) {

@@ -65,6 +65,8 @@ Node LoadWithExtends(const std::string& path);
 /// Applies "key.path=value" (value parsed as YAML, so lists and maps work);
 /// creates missing mappings; a null value (`~` or `null`) removes the key. Located as "<command line>" with the override text.
 void ApplyOverride(Node& root, const std::string& assignment);
+/// ApplyOverride for each assignment in order; every error goes to `sink`.
+void ApplyOverrides(Node& root, const std::vector<std::string>& assignments, DiagnosticSink& sink);
 
 /// Emits the tree as YAML text (the resolved pipeline).
 std::string ToYaml(const Node& node);

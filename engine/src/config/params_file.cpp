@@ -20,13 +20,7 @@ Params LoadParamsFile(const std::string& path, const ParamSchema& schema,
     tree = config::LoadWithExtends(path);
   }
   DiagnosticSink sink;
-  for (const auto& o : overrides) {
-    try {
-      config::ApplyOverride(tree, o);
-    } catch (const ConfigError& e) {
-      for (const auto& d : e.diagnostics()) sink.Add(d);
-    }
-  }
+  config::ApplyOverrides(tree, overrides, sink);
   Params params = config::Validate(tree, schema, "", sink, reserved);
   sink.ThrowIfAny();
   return params;

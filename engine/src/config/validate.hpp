@@ -30,7 +30,7 @@ bool ParseBool(const Node& n, bool* out);
 bool ParseInt(const Node& n, std::int64_t* out);
 bool ParseDouble(const Node& n, double* out);  ///< finite numbers only
 
-/// A number as the shortest text that reads back the same ("0.1", "1e-05").
+/// A number for messages and docs, with up to six significant digits ("0.1", "1e-05").
 std::string ShortNumber(double v);
 
 /// key_path + "." + key (or key alone at the root).

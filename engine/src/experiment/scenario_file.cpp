@@ -14,13 +14,7 @@ ScenarioFile LoadScenarioFile(const std::string& file, const std::vector<std::st
   s.file = file;
   s.tree = config::LoadWithExtends(file);
   DiagnosticSink sink;
-  for (const auto& o : overrides) {
-    try {
-      config::ApplyOverride(s.tree, o);
-    } catch (const ConfigError& e) {
-      for (const auto& d : e.diagnostics()) sink.Add(d);
-    }
-  }
+  config::ApplyOverrides(s.tree, overrides, sink);
   const std::string version = std::to_string(kScenarioFormatVersion);
   std::int64_t v = 0;
   if (const Node* n = s.tree.Find("kestrel_scenario"); !n) {
