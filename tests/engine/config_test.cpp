@@ -88,6 +88,26 @@ TEST(ConfigNode, OverrideSetsNestedValuesAndParsesYaml) {
   EXPECT_THROW(ApplyOverride(n, "novalue"), ConfigError);
 }
 
+// Regression (ASan: heap-use-after-free in ApplyOverride): the parsed value
+// "v: <text>" was assigned from its own entry. Mappings and lists as values
+// make the freed entry large enough for the read to return garbage.
+TEST(ConfigNode, OverrideWithNestedValuesKeepsEveryPart) {
+  Node n = ParseYaml("factors: {lidar: {sigma: 0.1}}\n", "p.yaml");
+  ApplyOverride(n, "factors.lidar.robust={loss: huber, scale: 0.3, extra: [1, 2, {k: v}]}");
+  ApplyOverride(n, "factors.lidar.sigma=[0.01, 0.2, 0.2]");
+  ApplyOverride(n, "outputs.dir=results/x");
+  const Node* r = n.Find("factors")->Find("lidar")->Find("robust");
+  ASSERT_TRUE(r && r->IsMap());
+  EXPECT_EQ(r->Find("loss")->scalar, "huber");
+  EXPECT_EQ(r->Find("scale")->scalar, "0.3");
+  const Node* extra = r->Find("extra");
+  ASSERT_TRUE(extra && extra->IsSequence());
+  ASSERT_EQ(extra->items.size(), 3u);
+  EXPECT_EQ(extra->items[2].Find("k")->scalar, "v");
+  EXPECT_EQ(n.Find("outputs")->Find("dir")->scalar, "results/x");
+  EXPECT_EQ(n.Find("factors")->Find("lidar")->Find("sigma")->items.size(), 3u);
+}
+
 TEST(ConfigNode, ResolvesPathsAgainstTheirFile) {
   SourceLocation w{"/a/b/p.yaml", 1, 1};
   EXPECT_EQ(ResolvePath("data/x.csv", w), "/a/b/data/x.csv");

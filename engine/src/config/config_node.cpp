@@ -223,7 +223,12 @@ void ApplyOverride(Node& root, const std::string& assignment) {
   } catch (const ConfigError&) {
     value = Node::Scalar(text, where, true);
   }
-  if (const Node* v = value.Find("v")) value = *v;
+  // Take the "v" entry out before assigning: assigning a Node from a part of
+  // itself would read the entry after the assignment has freed it.
+  if (Node* v = value.Find("v")) {
+    Node inner = std::move(*v);
+    value = std::move(inner);
+  }
   // Re-stamp every location of the value with the command line.
   std::function<void(Node&)> stamp = [&](Node& n) {
     n.where = where;
