@@ -97,7 +97,10 @@ std::optional<Measurement> TopicReader::Next() {
   m.origin = path_ + ":" + std::to_string(line_no_);
   std::optional<Time> stamp =
       stamp_in_ns_ ? ParseNanoseconds(f[stamp_col_]) : ParseSeconds(f[stamp_col_]);
-  if (!stamp) Fail("column " + header_[stamp_col_] + ": '" + f[stamp_col_] + "' is not a valid stamp");
+  if (!stamp)
+    Fail("column " + header_[stamp_col_] + ": '" + f[stamp_col_] + "' is not a valid stamp (expected " +
+         (stamp_in_ns_ ? "an integer number of nanoseconds" : "a number of seconds") +
+         " within int64 nanoseconds, |t| <= 9223372036.854775807 s)");
   if (last_stamp_ && *stamp <= *last_stamp_)
     Fail("stamp " + f[stamp_col_] + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
          " s): stamps must increase");

@@ -84,7 +84,8 @@ a value or covariance, a message that does not decode, a configured topic with n
       .Default("header");
   d.schema.Double("reorder_window_s", "s", "how far header stamps may run behind the newest stamp read")
       .Default(0.5)
-      .Min(0);
+      .Min(0)
+      .Max(kestrel::rosbag_source::kMaxReorderWindowS);
   d.schema.Map("topics", topic, "topic name -> {type, field, stamp, frame_id}");
   d.make_source = [](const kestrel::SourceSetup& s) {
     return std::make_unique<kestrel::rosbag_source::RosbagSource>(s);

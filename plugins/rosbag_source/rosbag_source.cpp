@@ -150,7 +150,13 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
   Impl& I = *impl_;
   const std::filesystem::path file = std::filesystem::path(p.String("file")).lexically_normal();
   I.path = file.string();
-  I.window = FromSeconds(p.Double("reorder_window_s"));
+  // The schema bounds the window (0..kMaxReorderWindowS); checked again here because a window
+  // outside int64 nanoseconds made FromSeconds return INT64_MIN and the release test overflow.
+  const double window_s = p.Double("reorder_window_s");
+  if (!(window_s >= 0 && window_s <= kMaxReorderWindowS))
+    p.Fail("reorder_window_s", "expected a number >= 0, <= " + std::to_string(static_cast<long>(kMaxReorderWindowS)) +
+                                   " s, got " + std::to_string(window_s));
+  I.window = FromSeconds(window_s);
   const auto& cfg = p.Map("topics");
   if (cfg.empty()) p.Fail("topics", "expected at least one topic: {<topic>: {type: <kestrel type>}}");
   std::error_code ec;
@@ -262,7 +268,9 @@ std::optional<Measurement> RosbagSource::Next() {
   Impl& I = *impl_;
   while (true) {
     // Strictly older than the window: equal stamps are all read before any is released.
-    if (!I.heap.empty() && (I.exhausted || I.heap.top().m.stamp < *I.newest - I.window)) {
+    // newest - stamp, not stamp < newest - window: stamps are >= 0 (ROS time) and newest is the
+    // largest stamp read, so the difference is in [0, newest] and cannot overflow.
+    if (!I.heap.empty() && (I.exhausted || *I.newest - I.heap.top().m.stamp > I.window)) {
       Measurement m = std::move(const_cast<Pending&>(I.heap.top()).m);
       I.heap.pop();
       I.last_released = m.stamp;

@@ -18,6 +18,10 @@
 
 namespace kestrel::rosbag_source {
 
+/// Upper bound of `reorder_window_s` (one day): far beyond any skew between header stamps and
+/// receive times, and well inside int64 nanoseconds.
+constexpr double kMaxReorderWindowS = 86400;
+
 class RosbagSource final : public DataSource {
  public:
   explicit RosbagSource(const SourceSetup& setup);

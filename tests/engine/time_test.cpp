@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace kestrel {
 
 TEST(Time, ParsesDecimalSecondsExactly) {
@@ -28,6 +30,33 @@ TEST(Time, RejectsGarbage) {
   EXPECT_FALSE(ParseSeconds("inf"));
   EXPECT_FALSE(ParseNanoseconds("12.5"));
   EXPECT_FALSE(ParseNanoseconds("99999999999999999999"));
+}
+
+// Issue 12: near the int64 limit, ParseSeconds computed whole * 1e9 + frac in int64 and
+// overflowed (UBSan: signed integer overflow in time.cpp) instead of refusing the text.
+TEST(Time, ParsesSecondsUpToTheInt64LimitAndRefusesBeyond) {
+  constexpr Time kMax = std::numeric_limits<Time>::max(), kMin = std::numeric_limits<Time>::min();
+  EXPECT_EQ(ParseSeconds("9223372036.854775807"), kMax);
+  EXPECT_EQ(ParseSeconds("+9223372036.854775807"), kMax);
+  EXPECT_EQ(ParseSeconds("9223372036.8547758064"), kMax - 1);
+  EXPECT_EQ(ParseSeconds("-9223372036.854775808"), kMin);
+  EXPECT_EQ(ParseSeconds("-9223372036.854775807"), kMin + 1);
+  EXPECT_EQ(ParseSeconds("-9223372036.8547758075"), kMin);  // rounds to the minimum
+  EXPECT_EQ(ParseSeconds("0009223372036"), 9223372036 * kNanosPerSecond);
+  for (const char* text : {"9223372036.854775808", "9223372036.999999999", "9223372036.8547758075",
+                           "-9223372036.854775809", "-9223372036.999999999", "9223372037", "-9223372037",
+                           "99999999999999999999.5", "9223372036854775807"}) {
+    EXPECT_FALSE(ParseSeconds(text)) << text;
+  }
+}
+
+TEST(Time, ParsesNanosecondsUpToTheInt64Limit) {
+  EXPECT_EQ(ParseNanoseconds("9223372036854775807"), std::numeric_limits<Time>::max());
+  EXPECT_EQ(ParseNanoseconds("-9223372036854775808"), std::numeric_limits<Time>::min());
+  EXPECT_EQ(ParseNanoseconds("-0"), 0);
+  EXPECT_FALSE(ParseNanoseconds("9223372036854775808"));
+  EXPECT_FALSE(ParseNanoseconds("-9223372036854775809"));
+  EXPECT_FALSE(ParseNanoseconds("-"));
 }
 
 TEST(Time, FormatsNineDecimals) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "config/validate.hpp"
 #include "plugins/plugin_registry.hpp"
 #include "open_source.hpp"
@@ -77,6 +79,29 @@ TEST_F(CsvSourceTest, ErrorsNameFileAndLine) {
   EXPECT_NE(ErrorOf(yaml).find("no stamp column"), std::string::npos) << ErrorOf(yaml);
   test::WriteText(dir_.File("a.csv"), "t,x,y,z\n1,1,2,abc\n");
   EXPECT_NE(ErrorOf(yaml).find("column z: 'abc' is not a number"), std::string::npos) << ErrorOf(yaml);
+}
+
+// Issue 12: a stamp just past the int64 nanosecond range overflowed in ParseSeconds (UB); it is
+// now an error naming the file, line and range, and the largest representable stamp is read.
+TEST_F(CsvSourceTest, StampsPastTheInt64LimitAreAClearError) {
+  const std::string yaml = "topics:\n  /a: {file: a.csv, type: position}\n";
+  test::WriteText(dir_.File("a.csv"), "t,x,y,z\n1,1,2,3\n9223372036.854775808,1,2,3\n");
+  std::string e = ErrorOf(yaml);
+  EXPECT_NE(e.find("a.csv:3: topic '/a': column t: '9223372036.854775808' is not a valid stamp"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("9223372036.854775807 s"), std::string::npos) << e;
+  test::WriteText(dir_.File("a.csv"), "t_ns,x,y,z\n1,1,2,3\n9223372036854775808,1,2,3\n");
+  e = ErrorOf(yaml);
+  EXPECT_NE(e.find("a.csv:3: topic '/a': column t_ns: '9223372036854775808' is not a valid stamp (expected an integer "
+                   "number of nanoseconds"),
+            std::string::npos)
+      << e;
+  test::WriteText(dir_.File("a.csv"), "t,x,y,z\n1,1,2,3\n9223372036.854775807,1,2,3\n");
+  auto s = Open(yaml);
+  ASSERT_TRUE(s->Next());
+  auto last = s->Next();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->stamp, std::numeric_limits<Time>::max());
 }
 
 TEST_F(CsvSourceTest, MissingFileIsAConfigErrorAtTheKey) {

@@ -347,6 +347,23 @@ TEST_F(RosbagSourceTest, DeliversInStampOrderAcrossTopics) {
       << e;
 }
 
+// Issue 12: reorder_window_s: 1e300 was accepted, FromSeconds gave INT64_MIN and the release
+// test `stamp < newest - window` overflowed (UBSan: signed integer overflow in Next()). The
+// window is now bounded (<= 86400 s) and the test is written as newest - stamp > window.
+TEST_F(RosbagSourceTest, HugeReorderWindowIsRefusedNotOverflowed) {
+  WriteSkewedBag(dir_.File("skew.bag"));
+  const std::string topics = "topics:\n  /a: {type: position}\n  /b: {type: position}\n";
+  for (const char* w : {"1e300", "1e10", "9223372037", "86400.001"}) {
+    const std::string e = ErrorOf(std::string("file: skew.bag\nreorder_window_s: ") + w + "\n" + topics);
+    EXPECT_NE(e.find("reorder_window_s"), std::string::npos) << w << ": " << e;
+    EXPECT_NE(e.find("<= 86400"), std::string::npos) << w << ": " << e;
+  }
+  // The largest window holds the whole bag, then delivers it in stamp order.
+  auto all = ReadAll("file: skew.bag\nreorder_window_s: 86400\n" + topics);
+  ASSERT_EQ(all.size(), 100u);
+  for (std::size_t k = 1; k < all.size(); ++k) ASSERT_LE(all[k - 1].stamp, all[k].stamp) << k;
+}
+
 TEST_F(RosbagSourceTest, ConfigurationErrorsNameTheBagAndTopic) {
   const std::string bag = dir_.File("all.bag");
   WriteAllTypesBag(bag);

@@ -1,6 +1,8 @@
 #include "kestrel/time.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -8,6 +10,26 @@
 namespace kestrel {
 
 Time FromSeconds(double seconds) { return static_cast<Time>(std::llround(seconds * 1e9)); }
+
+namespace {
+
+// Parsing accumulates the magnitude in uint64 and checks it against the largest
+// magnitude of the sign (2^63 - 1, or 2^63 for a negative value) before any
+// arithmetic could leave that range, so text near or past the int64 limit is
+// refused (nullopt), never signed overflow.
+constexpr std::uint64_t kMaxPositive = static_cast<std::uint64_t>(std::numeric_limits<Time>::max());
+constexpr std::uint64_t kNanos = static_cast<std::uint64_t>(kNanosPerSecond);
+
+std::uint64_t MaxMagnitude(bool negative) { return negative ? kMaxPositive + 1 : kMaxPositive; }
+
+/// magnitude <= MaxMagnitude(negative).
+Time WithSign(std::uint64_t magnitude, bool negative) {
+  if (!negative) return static_cast<Time>(magnitude);
+  if (magnitude == 0) return 0;
+  return -static_cast<Time>(magnitude - 1) - 1;  // -2^63 without negating 2^63
+}
+
+}  // namespace
 
 std::optional<Time> ParseNanoseconds(std::string_view text) {
   if (text.empty()) return std::nullopt;
@@ -18,14 +40,16 @@ std::optional<Time> ParseNanoseconds(std::string_view text) {
     i = 1;
   }
   if (i == text.size()) return std::nullopt;
-  Time value = 0;
+  const std::uint64_t limit = MaxMagnitude(negative);
+  std::uint64_t value = 0;
   for (; i < text.size(); ++i) {
     char c = text[i];
     if (c < '0' || c > '9') return std::nullopt;
-    if (value > (std::numeric_limits<Time>::max() - (c - '0')) / 10) return std::nullopt;
-    value = value * 10 + (c - '0');
+    const auto d = static_cast<std::uint64_t>(c - '0');
+    if (value > (limit - d) / 10) return std::nullopt;
+    value = value * 10 + d;
   }
-  return negative ? -value : value;
+  return WithSign(value, negative);
 }
 
 std::optional<Time> ParseSeconds(std::string_view text) {
@@ -51,7 +75,8 @@ std::optional<Time> ParseSeconds(std::string_view text) {
     }
   }
   if (plain && seen_digit) {
-    Time whole = 0, frac = 0;
+    const std::uint64_t limit = MaxMagnitude(negative);
+    std::uint64_t whole = 0, frac = 0;
     int frac_digits = 0;
     bool after_dot = false;
     bool round_up = false;
@@ -61,10 +86,10 @@ std::optional<Time> ParseSeconds(std::string_view text) {
         after_dot = true;
         continue;
       }
-      int d = c - '0';
+      const auto d = static_cast<std::uint64_t>(c - '0');
       if (!after_dot) {
-        if (whole > (std::numeric_limits<Time>::max() / kNanosPerSecond - d) / 10)
-          return std::nullopt;
+        // whole * 10 + d <= limit / 1e9 (the same 9223372036 s for both signs)
+        if (whole > (limit / kNanos - d) / 10) return std::nullopt;
         whole = whole * 10 + d;
       } else if (frac_digits < 9) {
         frac = frac * 10 + d;
@@ -75,8 +100,10 @@ std::optional<Time> ParseSeconds(std::string_view text) {
       }
     }
     for (int k = std::min(frac_digits, 9); k < 9; ++k) frac *= 10;
-    Time ns = whole * kNanosPerSecond + frac + (round_up ? 1 : 0);
-    return negative ? -ns : ns;
+    const std::uint64_t whole_ns = whole * kNanos;  // <= limit: checked above
+    const std::uint64_t rest = frac + (round_up ? 1 : 0);  // <= 1e9
+    if (rest > limit - whole_ns) return std::nullopt;  // e.g. 9223372036.854775808
+    return WithSign(whole_ns + rest, negative);
   }
   // Scientific notation and the like: through strtod.
   std::string copy(text);
