@@ -17,8 +17,15 @@ add_library(kestrel SHARED
   src/graph/right_quaternion_manifold.cpp
   src/graph/state_blocks.cpp
   src/graph/state_cost.cpp
+  src/estimation/batch_estimator.cpp
   src/estimation/batch_smoother.cpp
+  src/estimation/estimator.cpp
+  src/estimation/fixed_lag_estimator.cpp
+  src/estimation/fixed_lag_smoother.cpp
+  src/estimation/marginalization.cpp
   src/estimation/session.cpp
+  src/estimation/solution_health.cpp
+  src/estimation/solve_report.cpp
   src/estimation/state_prior.cpp
   src/evaluation/trajectory_metrics.cpp
   src/evaluation/truth_track.cpp

@@ -40,6 +40,7 @@ kestrel_test(engine_tests
   engine/params_validation_test.cpp
   engine/params_file_test.cpp
   engine/state_cost_test.cpp
+  engine/fixed_lag_test.cpp
   engine/plugin_loading_test.cpp
   engine/truth_metrics_test.cpp)
 

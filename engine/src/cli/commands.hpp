@@ -1,5 +1,7 @@
 // The `kestrel` command's subcommands. Each returns the process exit code:
-// 0 success, 1 a user error (configuration, data, plugin), 3 a solver failure.
+// 0 success, 1 a user error (configuration, data, plugin) or a solver failure,
+// 3 a diverged estimate (health checks), 4 an internal error, 5 health
+// warnings under --strict.
 #pragma once
 
 #include <string>
@@ -7,11 +9,15 @@
 
 namespace kestrel::cli {
 
+constexpr int kExitDiverged = 3;
+constexpr int kExitStrict = 5;
+
 struct RunOptions {
   std::string pipeline;
   std::vector<std::string> overrides;
   std::string output_dir;  ///< overrides outputs.dir when set
   bool quiet = false;
+  bool strict = false;  ///< health warnings fail the run (exit 5)
 };
 
 int Run(const RunOptions& options);

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("pipeline", run.pipeline, "pipeline YAML file")->required();
   run_cmd->add_option("--set", run.overrides, "override a value: key.path=value (YAML value)");
   run_cmd->add_option("-o,--output", run.output_dir, "output folder (instead of outputs.dir)");
-  run_cmd->add_flag("-q,--quiet", run.quiet, "print only where the outputs went");
+  run_cmd->add_flag("-q,--quiet", run.quiet, "print only where the outputs went (and health findings)");
+  run_cmd->add_flag("--strict", run.strict, "health warnings fail the run (exit status 5); a diverged estimate always does (3)");
 
   kestrel::cli::RunOptions check;
   auto* val_cmd = app.add_subcommand("validate", "check a pipeline without running it");

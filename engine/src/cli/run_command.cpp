@@ -1,9 +1,11 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "estimation/solution_health.hpp"
 #include "estimation/session.hpp"
 #include "io/run_outputs.hpp"
 #include "pipeline/pipeline.hpp"
@@ -32,25 +34,52 @@ int Run(const RunOptions& o) {
   Pipeline p = LoadAndValidate(o, registry);
   std::string dir = o.output_dir.empty() ? p.output_dir : o.output_dir;
   std::vector<std::string> files;
+  std::string status = "ok";
+  std::size_t warnings = 0;
   {
     Session session(p);
     session.Prepare();             // set-up checks before anything is written
     WriteResolvedPipeline(p, dir);  // before the run, so a failed run keeps it
-    if (!o.quiet) spdlog::info("running pipeline '{}' ({})", p.name, o.pipeline);
+    if (!o.quiet) spdlog::info("running pipeline '{}' ({}), estimator {}", p.name, o.pipeline, p.estimator.String("type"));
     session.Run();
     files = WriteRunOutputs(session, dir);
+    const RunReport& r = session.report();
     if (!o.quiet) {
-      const RunReport& r = session.report();
       long factors = 0;
       for (const auto& s : r.instances) factors += s.factors;
-      spdlog::info("{} measurements, {} factors, {} solve(s), final cost {:.6g}, {:.2f} s", r.measurements,
-                   factors, r.solves.size(), r.solves.empty() ? 0.0 : r.solves.back().final_cost,
-                   r.wall_seconds);
+      if (r.estimator == "fixed_lag") {
+        std::vector<double> u = r.update_seconds;
+        std::sort(u.begin(), u.end());
+        spdlog::info("{} measurements, {} factors, {} fixed-lag updates (median {:.3f} ms, max {:.3f} ms), {:.2f} s",
+                     r.measurements, factors, u.size(), u.empty() ? 0.0 : 1e3 * u[u.size() / 2],
+                     u.empty() ? 0.0 : 1e3 * u.back(), r.wall_seconds);
+      } else {
+        spdlog::info("{} measurements, {} factors, {} solve(s), final cost {:.6g}, {:.2f} s", r.measurements,
+                     factors, r.solves.size(), r.solves.empty() ? 0.0 : r.solves.back().final_cost,
+                     r.wall_seconds);
+      }
     }
+    const SolutionHealth& h = *r.health;
+    for (const auto& f : h.findings()) {
+      const std::string times = f.count > 1 ? " (" + std::to_string(f.count) + " times)" : "";
+      if (f.level == HealthFinding::kDiverged) spdlog::error("health: {}{}", f.message, times);
+      else spdlog::warn("health: {}{}", f.message, times);
+    }
+    status = h.Status();
+    warnings = h.findings().size();
   }
   std::cout << "outputs in " << std::filesystem::absolute(dir).lexically_normal().string() << ":\n";
   std::cout << "  " << (std::filesystem::path(dir) / "pipeline.resolved.yaml").string() << "\n";
   for (const auto& f : files) std::cout << "  " << f << "\n";
+  if (status == "diverged") {
+    std::cerr << "error: the estimate diverged (see the health messages above and summary.json's health section); "
+                 "the outputs above hold the diverged solution\n";
+    return kExitDiverged;
+  }
+  if (o.strict && warnings > 0) {
+    std::cerr << "error: --strict: " << warnings << " health warning" << (warnings == 1 ? "" : "s") << "\n";
+    return kExitStrict;
+  }
   return 0;
 }
 

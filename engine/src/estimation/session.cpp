@@ -23,7 +23,7 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const std::string& loss, double a)
   return nullptr;
 }
 
-bool Accepts(const PluginDescriptor& d, const std::string& type) {
+bool AcceptsType(const PluginDescriptor& d, const std::string& type) {
   for (const auto& t : d.accepted_types)
     if (t == type) return true;
   return false;
@@ -40,7 +40,9 @@ std::string Join(const std::vector<std::string>& v) {
 Session::Session(const Pipeline& pipeline) : pipeline_(pipeline) {}
 
 Session::~Session() {
-  // Plugin-made objects die before anything else (the libraries stay loaded).
+  // The estimator (its Ceres problem points into the graph) goes first, then
+  // plugin-made objects, before anything else (the libraries stay loaded).
+  estimator_.reset();
   graph_ = Graph();
   pending_.clear();
   for (auto& i : instances_) i.plugin.reset();
@@ -90,7 +92,7 @@ void Session::Prepare() {
     const std::string key = "bodies." + bc.name;
     if (bc.motion) {
       const TopicInfo* t = find_topic(bc.motion->topic, bc.motion->topic_where, key + ".motion.topic");
-      if (t && !Accepts(bc.motion->plugin->d(), t->type))
+      if (t && !AcceptsType(bc.motion->plugin->d(), t->type))
         sink.Add(bc.motion->topic_where, key + ".motion.topic",
                  "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" +
                      bc.motion->plugin->d().name + "' accepts " + Join(bc.motion->plugin->d().accepted_types));
@@ -132,7 +134,7 @@ void Session::Prepare() {
       }
       const TopicInfo* t = find_topic(fc.topic, fc.topic_where, key + ".topic");
       if (!t) continue;
-      if (!Accepts(d, t->type)) {
+      if (!AcceptsType(d, t->type)) {
         sink.Add(fc.topic_where, key + ".topic",
                  "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" + d.name +
                      "' accepts " + Join(d.accepted_types));
@@ -158,6 +160,9 @@ void Session::Prepare() {
     stats_.push_back({fc.name, d.name, "factor"});
   }
   sink.ThrowIfAny();
+  estimator_ = MakeEstimator(pipeline_);
+  report_.estimator = pipeline_.estimator.String("type");
+  report_.health = std::make_shared<SolutionHealth>(pipeline_.estimator.Struct("health"), pipeline_.bodies);
   // Motion models first on a shared topic: factors at a stamp may predict from it.
   for (auto& r : routes_)
     std::stable_sort(r.second.begin(), r.second.end(),
@@ -168,9 +173,6 @@ void Session::Run() {
   auto t0 = std::chrono::steady_clock::now();
   Prepare();
   initialised_.assign(bodies_.size(), 0);
-  const Params& init = pipeline_.estimator.Struct("initialization");
-  const bool incremental = init.String("mode") == "incremental";
-  const Time every = FromSeconds(init.Double("every_s"));
   Time previous = std::numeric_limits<Time>::min();
   std::string previous_origin;
   while (auto m = source_->Next()) {
@@ -184,34 +186,22 @@ void Session::Run() {
     previous_origin = m->origin;
     ++report_.measurements;
     CreateStatesUpTo(*m);
+    if (estimator_->Stopped()) break;  // diverged: the health report says why
     Deliver(*m);
-    if (incremental && m->stamp >= next_init_solve_) {
-      if (next_init_solve_ == std::numeric_limits<Time>::min()) {
-        next_init_solve_ = m->stamp + every;
-      } else {
-        InitialisationSolve(m->stamp);
-        next_init_solve_ = m->stamp + every;
-      }
+  }
+  if (!estimator_->Stopped()) {
+    data_done_ = true;
+    CreateFinalStates();
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+      if (!instances_[i].plugin) continue;
+      current_instance_ = static_cast<int>(i);
+      instances_[i].plugin->Finish(*this);
     }
+    for (auto& r : pending_) TryResolve(r, true);
+    pending_.clear();
   }
-  data_done_ = true;
-  CreateFinalStates();
-  for (std::size_t i = 0; i < instances_.size(); ++i) {
-    if (!instances_[i].plugin) continue;
-    current_instance_ = static_cast<int>(i);
-    instances_[i].plugin->Finish(*this);
-  }
-  for (auto& r : pending_) TryResolve(r, true);
-  pending_.clear();
   report_.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  InitialiseEstimates();
-  AddFirstStatePriors();
-  RefreshPredictors();
-  Solve();
-  CollectStats();
-  if (pipeline_.estimator.Bool("covariance"))
-    report_.sigmas = smoother_->MarginalSigmas(graph_, &report_.covariance_error);
+  estimator_->Finish(*this);
   report_.instances = stats_;
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -225,8 +215,8 @@ void Session::Deliver(const Measurement& m) {
         BodyRuntime& br = bodies_[c.index];
         if (!br.started) {
           br.started = true;
-          CreateState(c.index, m.stamp);
           br.next_stamp = m.stamp + br.period;
+          NewState(c.index, m.stamp);
         }
         br.motion->OnMeasurement(m);
         br.last_motion_stamp = m.stamp;
@@ -255,8 +245,9 @@ void Session::CreateStatesUpTo(const Measurement& m) {
     const bool motion = br.cfg->motion && m.topic == br.cfg->motion->topic;
     const Time horizon = motion ? m.stamp : br.last_motion_stamp;
     while (br.next_stamp <= horizon) {
-      CreateState(static_cast<int>(b), br.next_stamp);
+      const Time t = br.next_stamp;
       br.next_stamp += br.period;
+      NewState(static_cast<int>(b), t);
     }
   }
 }
@@ -266,10 +257,16 @@ void Session::CreateFinalStates() {
     BodyRuntime& br = bodies_[b];
     if (!br.started || br.period <= 0) continue;
     while (br.next_stamp <= br.last_motion_stamp) {
-      CreateState(static_cast<int>(b), br.next_stamp);
+      const Time t = br.next_stamp;
       br.next_stamp += br.period;
+      NewState(static_cast<int>(b), t);
     }
   }
+}
+
+void Session::NewState(int body, Time stamp) {
+  CreateState(body, stamp);
+  estimator_->OnNewState(*this, stamp);
 }
 
 void Session::CreateState(int body, Time stamp) {
@@ -313,7 +310,7 @@ NavState Session::InitialFirstState(int body) const {
   return x;
 }
 
-void Session::InitialiseEstimates() {
+void Session::InitialiseNewStates() {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const BodyRuntime& br = bodies_[b];
     const auto& states = graph_.States(static_cast<int>(b));
@@ -334,6 +331,8 @@ void Session::InitialiseEstimates() {
       NavState x0 = InitialFirstState(static_cast<int>(b));
       if (from_truth) {
         auto xt = truth_at(states[0].stamp);
+        if (!xt && !data_done_ && (br.truth.empty() || br.truth.last() < states[0].stamp))
+          continue;  // the truth at the first state has not been read yet
         if (!xt)
           throw DataError("bodies." + br.cfg->name + ".initial.from: truth: the truth topic '" +
                           br.cfg->truth_topic + "' has no pose at the first state time " +
@@ -347,6 +346,7 @@ void Session::InitialiseEstimates() {
       graph_.Set(states[0].ref, x0);
       bodies_[b].initial_value = x0;  // the first-state prior is centred here
       done = 1;
+      AddFirstStatePrior(static_cast<int>(b));
     }
     for (std::size_t k = done; k < states.size(); ++k) {
       NavState prev = graph_.Get(states[k - 1].ref);
@@ -366,54 +366,35 @@ void Session::InitialiseEstimates() {
   }
 }
 
-void Session::InitialisationSolve(Time t) {
-  auto t0 = std::chrono::steady_clock::now();
-  InitialiseEstimates();
-  if (!smoother_) smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
-  const Params& init = pipeline_.estimator.Struct("initialization");
-  const Time from = t - FromSeconds(init.Double("window_s"));
-  const Graph& g = graph_;
-  // States before the window anchor it (held); each body's newest state and
-  // every factor on it wait for the next solve: measurements at its own time
-  // may not have arrived, and its value is only a guess.
-  using Role = BatchSmoother::Role;
-  auto role = [&](const StateRef& s) {
-    const auto& states = g.States(s.body);
-    if (s.index + 1 == static_cast<int>(states.size())) return Role::kExcluded;
-    return states[s.index].stamp >= from ? Role::kVariable : Role::kConstant;
-  };
-  smoother_->SolveSubset(graph_, role, static_cast<int>(init.Int("max_iterations")));
-  // The newest states were not solved: guess them again next time, from the
-  // solved states before them.
-  for (std::size_t b = 0; b < initialised_.size(); ++b)
-    if (initialised_[b] > 1) initialised_[b] = std::min(initialised_[b], graph_.States(static_cast<int>(b)).size() - 1);
-  ++report_.initialisation_solves;
-  report_.initialisation_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void Session::AddFirstStatePrior(int b) {
+  const BodyConfig& bc = *bodies_[b].cfg;
+  const auto& states = graph_.States(b);
+  const Params& pr = bc.prior;
+  NavState::Tangent sig;
+  sig.segment<3>(NavState::kPhi) = pr.Vector3("attitude_deg") * M_PI / 180.0;
+  sig.segment<3>(NavState::kP) = pr.Vector3("position");
+  sig.segment<3>(NavState::kV) = pr.Vector3("velocity");
+  sig.segment<3>(NavState::kBa) = pr.Vector3("accel_bias");
+  sig.segment<3>(NavState::kBg) = pr.Vector3("gyro_bias");
+  if (bc.position_only) {
+    NavState::Tangent only_p = NavState::Tangent::Zero();
+    only_p.segment<3>(NavState::kP) = sig.segment<3>(NavState::kP);
+    sig = only_p;
+  }
+  if ((sig.array() > 0).count() == 0) return;
+  const int saved = current_instance_;
+  current_instance_ = static_cast<int>(stats_.size());
+  stats_.push_back({bc.name + ".prior", "(engine)", "prior"});
+  instances_.push_back({});
+  AddOn({states[0].ref}, std::make_unique<StatePrior>(bodies_[b].initial_value, sig), nullptr);
+  current_instance_ = saved;
 }
 
-void Session::AddFirstStatePriors() {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const BodyConfig& bc = *bodies_[b].cfg;
-    const auto& states = graph_.States(static_cast<int>(b));
-    if (states.empty()) continue;
-    const Params& pr = bc.prior;
-    NavState::Tangent sig;
-    sig.segment<3>(NavState::kPhi) = pr.Vector3("attitude_deg") * M_PI / 180.0;
-    sig.segment<3>(NavState::kP) = pr.Vector3("position");
-    sig.segment<3>(NavState::kV) = pr.Vector3("velocity");
-    sig.segment<3>(NavState::kBa) = pr.Vector3("accel_bias");
-    sig.segment<3>(NavState::kBg) = pr.Vector3("gyro_bias");
-    if (bc.position_only) {
-      NavState::Tangent only_p = NavState::Tangent::Zero();
-      only_p.segment<3>(NavState::kP) = sig.segment<3>(NavState::kP);
-      sig = only_p;
-    }
-    if ((sig.array() > 0).count() == 0) continue;
-    current_instance_ = static_cast<int>(stats_.size());
-    stats_.push_back({bc.name + ".prior", "(engine)", "prior"});
-    instances_.push_back({});
-    AddOn({states[0].ref}, std::make_unique<StatePrior>(bodies_[b].initial_value, sig), nullptr);
-  }
+bool Session::Accepts(const StateRef& s, InstanceStats& st) {
+  if (estimator_->Accepts(s)) return true;
+  ++st.skipped["late: its state had already left the fixed-lag window (marginalised)"];
+  ++report_.late_factors;
+  return false;
 }
 
 void Session::AddAt(Time stamp, const std::vector<int>& bodies,
@@ -446,6 +427,7 @@ bool Session::TryResolve(Request& r, bool final_pass) {
       return true;
     }
     const StateInfo& si = states[idx];
+    if (!Accepts(si.ref, st)) return true;
     Time period = br.period > 0 ? br.period
                  : (!br.cfg->follow.empty() ? bodies_[pipeline_.BodyIndex(br.cfg->follow)].period : 0);
     StateCost::Slot slot;
@@ -523,6 +505,8 @@ void Session::AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateRe
       throw PluginError("'" + who + "': AddOn on a state that does not exist");
     times.push_back(graph_.States(s.body)[s.index].stamp);
   }
+  for (const auto& s : states)
+    if (!Accepts(s, stats_.at(current_instance_))) return;
   const Instance& inst = instances_.at(current_instance_);
   GraphFactor f;
   f.cost = std::make_unique<StateCost>(std::shared_ptr<StateResidual>(std::move(residual)),
@@ -545,6 +529,7 @@ void Session::Skip(const Measurement&, const std::string& reason) {
 
 void Session::RefreshPredictors() {
   for (auto& f : graph_.factors()) {
+    if (!f.cost) continue;  // released by the fixed-lag smoother
     auto& slots = f.cost->slots();
     for (std::size_t k = 0, b = 0; k < slots.size(); b += slots[k].bases, ++k) {
       if (!slots[k].predictor) continue;
@@ -556,58 +541,14 @@ void Session::RefreshPredictors() {
   }
 }
 
-void Session::Solve() {
-  if (!smoother_) smoother_ = std::make_unique<BatchSmoother>(pipeline_.estimator.Struct("solver"));
-  auto solve = [&]() {
-    SolveReport r = smoother_->Solve(graph_);
-    report_.solves.push_back(r);
-    if (!r.usable)
-      throw Error("the solver failed (" + r.termination + "): " + r.message +
-                  " -- the problem may be under-constrained (check that every state is observed, "
-                  "and the first-state priors in bodies.<name>.prior)");
-  };
-  solve();
-  // The gate, against the current estimate: reject factors whose r^T r
-  // exceeds their chi-square quantile, re-admit rejected ones that now fit,
-  // and solve again until the set is stable (a contaminated first estimate
-  // inflates the residuals of good measurements near bad ones).
-  constexpr int kGateRounds = 5;
-  for (int round = 0; round < kGateRounds; ++round) {
-    bool changed = false;
-    for (auto& f : graph_.factors()) {
-      if (f.gate <= 0) continue;
-      const double chi2 = graph_.SquaredResidual(f);
-      const bool reject = chi2 > f.gate || chi2 < 0;
-      changed = changed || reject != f.rejected;
-      f.rejected = reject;
-    }
-    if (!changed) break;
-    solve();
+bool Session::Relinearize() {
+  bool changed = false;
+  for (auto& br : bodies_) {
+    if (!br.motion) continue;
+    current_instance_ = br.motion_instance;
+    changed = br.motion->Relinearize(*this) || changed;
   }
-  for (const auto& f : graph_.factors())
-    if (f.rejected) ++stats_[f.instance].rejected;
-  const int rounds = static_cast<int>(pipeline_.estimator.Int("relinearize_rounds"));
-  for (int round = 1; round < rounds; ++round) {
-    bool changed = false;
-    for (auto& br : bodies_) {
-      if (!br.motion) continue;
-      current_instance_ = br.motion_instance;
-      changed = br.motion->Relinearize(*this) || changed;
-    }
-    if (!changed) break;
-    RefreshPredictors();
-    solve();
-  }
-}
-
-void Session::CollectStats() {
-  for (auto& f : graph_.factors()) {
-    if (f.rejected) continue;
-    double chi2 = graph_.SquaredResidual(f);
-    InstanceStats& st = stats_.at(f.instance);
-    st.chi2 += chi2;
-    st.dof += f.cost->num_residuals();
-  }
+  return changed;
 }
 
 }  // namespace kestrel

@@ -2,10 +2,15 @@
 // order, creates states, routes measurements, associates every factor with
 // the states at its own time, sets initial values, solves, and reports.
 //
-// Event order (also what a future fixed-lag estimator relies on): before a
+// Event order (what the estimators rely on, estimator.hpp): before a
 // measurement with stamp t is delivered, every state with stamp <= t exists
 // whose body's motion data has reached it, and each new state's motion
-// factors were added from the motion measurements with stamps < the state's stamp.
+// factors were added from the motion measurements with stamps < the state's
+// stamp. Right after a state (and its followers) is created and the factors
+// waiting for it are resolved, the estimator's OnNewState runs; after the
+// last measurement, the final states, then the estimator's Finish.
+//
+// The session decides nothing about solving: the estimator does.
 #pragma once
 
 #include <ceres/loss_function.h>
@@ -16,7 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "estimation/batch_smoother.hpp"
+#include "estimation/estimator.hpp"
+#include "estimation/run_report.hpp"
+#include "estimation/solution_health.hpp"
 #include "evaluation/truth_track.hpp"
 #include "graph/graph.hpp"
 #include "kestrel/data_source.hpp"
@@ -25,33 +32,7 @@
 
 namespace kestrel {
 
-/// Counts for one factor instance (or a body's motion model or prior).
-struct InstanceStats {
-  std::string name;
-  std::string plugin;
-  std::string kind;  ///< "factor", "motion", "prior"
-  long measurements = 0;  ///< seen on its topic
-  long factors = 0;       ///< added to the graph
-  long rejected = 0;      ///< by the chi-square gate
-  std::map<std::string, long> skipped;  ///< reason -> count
-  double chi2 = 0;        ///< sum of r^T r at the solution over active factors
-  long dof = 0;           ///< sum of residual dimensions of active factors
-};
-
-struct RunReport {
-  std::vector<SolveReport> solves;
-  int initialisation_solves = 0;
-  double initialisation_seconds = 0;
-  std::vector<InstanceStats> instances;
-  double wall_seconds = 0;
-  double read_seconds = 0;
-  long measurements = 0;
-  Time first_stamp = 0, last_stamp = 0;
-  std::vector<std::vector<NavState::Tangent>> sigmas;  ///< per body, per state (may be empty)
-  std::string covariance_error;
-};
-
-class Session final : public FactorContext {
+class Session final : public FactorContext, public EstimatorHost {
  public:
   explicit Session(const Pipeline& pipeline);
   ~Session() override;
@@ -60,13 +41,24 @@ class Session final : public FactorContext {
   /// pipeline (all problems at once, as ConfigError). Run() calls it.
   void Prepare();
 
-  /// Reads everything, builds the graph, solves. Throws kestrel::Error.
+  /// Reads everything, builds the graph; the estimator solves. Throws
+  /// kestrel::Error. A diverged estimate ends reading early (report().health).
   void Run();
 
   const Graph& graph() const { return graph_; }
   const RunReport& report() const { return report_; }
-  const TruthTrack& truth(int body) const { return bodies_.at(body).truth; }
-  const Pipeline& pipeline() const { return pipeline_; }
+  const TruthTrack& truth(int body) const override { return bodies_.at(body).truth; }
+  const Pipeline& pipeline() const override { return pipeline_; }
+
+  // EstimatorHost
+  Graph& graph() override { return graph_; }
+  void InitialiseNewStates() override;
+  bool Relinearize() override;
+  void RefreshPredictors() override;
+  InstanceStats& stats(int instance) override { return stats_.at(instance); }
+  std::vector<InstanceStats>& all_stats() override { return stats_; }
+  RunReport& report() override { return report_; }
+  SolutionHealth& health() override { return *report_.health; }
 
   // FactorContext
   void AddAt(Time stamp, const std::vector<int>& bodies, std::unique_ptr<StateResidual> residual,
@@ -116,18 +108,14 @@ class Session final : public FactorContext {
   void CreateStatesUpTo(const Measurement& m);
   /// After the last measurement: states up to each body's last motion data.
   void CreateFinalStates();
+  /// A state of `body` (and its followers), then the estimator's OnNewState.
+  void NewState(int body, Time stamp);
   void CreateState(int body, Time stamp);
+  /// false (and counted as skipped) when the estimator no longer accepts the state.
+  bool Accepts(const StateRef& s, InstanceStats& st);
   bool TryResolve(Request& r, bool final_pass);
-  /// Initial values of every state not yet initialised (the first state from
-  /// truth or values, later ones predicted or from truth).
-  void InitialiseEstimates();
-  /// Incremental initialisation: initialise the new states, then solve the
-  /// trailing window ending at t.
-  void InitialisationSolve(Time t);
-  void AddFirstStatePriors();
-  void RefreshPredictors();
-  void Solve();
-  void CollectStats();
+  /// The prior on a body's first state, centred on its initial value.
+  void AddFirstStatePrior(int body);
   NavState InitialFirstState(int body) const;
 
   const Pipeline& pipeline_;
@@ -140,11 +128,9 @@ class Session final : public FactorContext {
   std::vector<Request> pending_;
   int current_instance_ = -1;
   std::vector<std::size_t> initialised_;  ///< per body: states with initial values
-  Time next_init_solve_ = std::numeric_limits<Time>::min();
-  int init_solves_ = 0;
   bool data_done_ = false;
   RunReport report_;
-  std::unique_ptr<BatchSmoother> smoother_;
+  std::unique_ptr<Estimator> estimator_;
 };
 
 }  // namespace kestrel

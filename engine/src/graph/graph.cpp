@@ -40,6 +40,7 @@ std::vector<double*> Graph::ParameterBlocks(const GraphFactor& f) {
 }
 
 double Graph::SquaredResidual(const GraphFactor& f) {
+  if (!f.cost) return -1.0;
   std::vector<double*> blocks = ParameterBlocks(f);
   std::vector<double> r(f.cost->num_residuals());
   if (!f.cost->Evaluate(blocks.data(), r.data(), nullptr)) return -1.0;

@@ -17,7 +17,7 @@
 namespace kestrel {
 
 struct GraphFactor {
-  std::unique_ptr<StateCost> cost;
+  std::unique_ptr<StateCost> cost;  ///< nullptr once released (marginalised by the fixed-lag smoother)
   std::vector<StateRef> states;   ///< the base graph states of the slots, in order (1 or 2 per slot)
   std::vector<Time> slot_times;   ///< when each slot is evaluated (== state time if plain)
   int instance = -1;              ///< index into the session's instances
@@ -57,7 +57,8 @@ class Graph {
 
   /// The parameter blocks of a factor, five per base state.
   std::vector<double*> ParameterBlocks(const GraphFactor& f);
-  /// Squared norm of the whitened residual at the current values (no loss).
+  /// Squared norm of the whitened residual at the current values (no loss);
+  /// -1 when it cannot be evaluated or the factor was released.
   double SquaredResidual(const GraphFactor& f);
 
  private:

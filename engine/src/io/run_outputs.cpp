@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include <algorithm>
+
+#include "estimation/solution_health.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "io/atomic_file.hpp"
 
@@ -34,6 +37,65 @@ json MetricsJson(const TrajectoryMetrics& m, bool position_only) {
   j["attitude_rad"] = {{"roll", Stats(m.attitude_rpy[0])}, {"pitch", Stats(m.attitude_rpy[1])},
                        {"yaw", Stats(m.attitude_rpy[2])}, {"angle", Stats(m.attitude_angle)}};
   j["attitude_definition"] = "roll/pitch/yaw: Euler angles (R = Rz*Ry*Rx) of estimate minus truth, wrapped; angle: |Log(R_true^T R_est)|";
+  return j;
+}
+
+std::string TumText(const std::vector<EstimatedState>& est) {
+  std::ostringstream os;
+  for (const auto& e : est) {
+    os << FormatSeconds(e.stamp) << ' ' << Num(e.x.p_W.x()) << ' ' << Num(e.x.p_W.y()) << ' '
+       << Num(e.x.p_W.z()) << ' ' << Num(e.x.q_WB.x()) << ' ' << Num(e.x.q_WB.y()) << ' '
+       << Num(e.x.q_WB.z()) << ' ' << Num(e.x.q_WB.w()) << '\n';
+  }
+  return os.str();
+}
+
+/// `sigmas` (one per state) and `nees` (one per state) are optional.
+std::string StatesCsv(const std::vector<EstimatedState>& est, const std::vector<NavState::Tangent>* sigmas,
+                      const std::vector<double>* nees) {
+  std::ostringstream os;
+  os << "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz";
+  if (sigmas)
+    os << ",sig_rx,sig_ry,sig_rz,sig_px,sig_py,sig_pz,sig_vx,sig_vy,sig_vz,sig_bax,sig_bay,sig_baz,sig_bgx,sig_bgy,sig_bgz";
+  if (nees) os << ",nees";
+  os << '\n';
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    const NavState& x = est[k].x;
+    os << FormatSeconds(est[k].stamp);
+    for (double v : {x.p_W.x(), x.p_W.y(), x.p_W.z(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.q_WB.w(),
+                     x.v_W.x(), x.v_W.y(), x.v_W.z(), x.ba.x(), x.ba.y(), x.ba.z(), x.bg.x(),
+                     x.bg.y(), x.bg.z()})
+      os << ',' << Num(v);
+    if (sigmas)
+      for (int i = 0; i < NavState::kTangentDim; ++i) os << ',' << Num((*sigmas)[k][i]);
+    if (nees) os << ',' << Num((*nees)[k]);
+    os << '\n';
+  }
+  return os.str();
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+json HealthJson(const SolutionHealth& h) {
+  json j;
+  j["status"] = h.Status();
+  json fs = json::array();
+  for (const auto& f : h.findings())
+    fs.push_back({{"level", f.level == HealthFinding::kDiverged ? "diverged" : "warning"},
+                  {"check", f.check},
+                  {"subject", f.subject},
+                  {"message", f.message},
+                  {"count", f.count}});
+  j["findings"] = fs;
+  j["budgeted_solves"] = h.budgeted_solves();
+  j["budget_hits"] = h.budget_hits();
   return j;
 }
 
@@ -109,36 +171,45 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
     for (const auto& s : states) est.push_back({s.stamp, g.Get(s.ref)});
     const bool with_sigma = !rep.sigmas.empty() && rep.sigmas[b].size() == states.size();
     if (wants("tum")) {
-      std::ostringstream os;
-      for (const auto& e : est) {
-        os << FormatSeconds(e.stamp) << ' ' << Num(e.x.p_W.x()) << ' ' << Num(e.x.p_W.y()) << ' '
-           << Num(e.x.p_W.z()) << ' ' << Num(e.x.q_WB.x()) << ' ' << Num(e.x.q_WB.y()) << ' '
-           << Num(e.x.q_WB.z()) << ' ' << Num(e.x.q_WB.w()) << '\n';
-      }
       std::string path = (fs::path(dir) / ("trajectory_" + body.name + ".tum")).string();
-      WriteFileAtomically(path, os.str());
+      WriteFileAtomically(path, TumText(est));
       written.push_back(path);
     }
     if (wants("csv")) {
-      std::ostringstream os;
-      os << "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz";
-      if (with_sigma)
-        os << ",sig_rx,sig_ry,sig_rz,sig_px,sig_py,sig_pz,sig_vx,sig_vy,sig_vz,sig_bax,sig_bay,sig_baz,sig_bgx,sig_bgy,sig_bgz";
-      os << '\n';
-      for (std::size_t k = 0; k < est.size(); ++k) {
-        const NavState& x = est[k].x;
-        os << FormatSeconds(est[k].stamp);
-        for (double v : {x.p_W.x(), x.p_W.y(), x.p_W.z(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.q_WB.w(),
-                         x.v_W.x(), x.v_W.y(), x.v_W.z(), x.ba.x(), x.ba.y(), x.ba.z(), x.bg.x(),
-                         x.bg.y(), x.bg.z()})
-          os << ',' << Num(v);
-        if (with_sigma)
-          for (int i = 0; i < NavState::kTangentDim; ++i) os << ',' << Num(rep.sigmas[b][k][i]);
-        os << '\n';
-      }
       std::string path = (fs::path(dir) / ("states_" + body.name + ".csv")).string();
-      WriteFileAtomically(path, os.str());
+      WriteFileAtomically(path, StatesCsv(est, with_sigma ? &rep.sigmas[b] : nullptr, nullptr));
       written.push_back(path);
+    }
+    // Fixed-lag: each state as estimated when it was its body's newest.
+    const bool realtime = b < static_cast<int>(rep.realtime.size());
+    std::vector<EstimatedState> rt;
+    std::vector<NavState::Tangent> rt_sigma;
+    std::vector<double> rt_nees;
+    double nees_sum = 0;
+    long nees_n = 0;
+    int nees_dim = 0;
+    if (realtime) {
+      for (const auto& r : rep.realtime[b]) {
+        rt.push_back({r.stamp, r.x});
+        rt_sigma.push_back(r.sigma);
+        rt_nees.push_back(r.nees);
+        if (std::isfinite(r.nees)) {
+          nees_sum += r.nees;
+          ++nees_n;
+          nees_dim = r.nees_dim;
+        }
+      }
+      if (wants("tum")) {
+        std::string path = (fs::path(dir) / ("trajectory_" + body.name + ".realtime.tum")).string();
+        WriteFileAtomically(path, TumText(rt));
+        written.push_back(path);
+      }
+      if (wants("csv")) {
+        const bool cov = p.estimator.Bool("covariance");
+        std::string path = (fs::path(dir) / ("states_" + body.name + ".realtime.csv")).string();
+        WriteFileAtomically(path, StatesCsv(rt, cov ? &rt_sigma : nullptr, cov ? &rt_nees : nullptr));
+        written.push_back(path);
+      }
     }
     json jb;
     jb["states"] = states.size();
@@ -163,6 +234,16 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
     }
     const TruthTrack& truth = session.truth(b);
     if (!truth.empty()) jb["metrics"] = MetricsJson(ComputeMetrics(est, truth), body.position_only);
+    if (realtime) {
+      jb["realtime_states"] = rt.size();
+      if (!truth.empty() && !rt.empty()) jb["realtime_metrics"] = MetricsJson(ComputeMetrics(rt, truth), body.position_only);
+      if (nees_n > 0)
+        jb["nees"] = {{"mean", nees_sum / static_cast<double>(nees_n)},
+                      {"dimension", nees_dim},
+                      {"samples", nees_n},
+                      {"definition", nees_dim == 3 ? "position error against truth, newest-state covariance"
+                                                   : "attitude (Log(R_est^T R_true)) and position error against truth, newest-state covariance"}};
+    }
     summary["bodies"][body.name] = jb;
   }
   long total_factors = 0;
@@ -193,8 +274,23 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
                        {"iterations", iterations},
                        {"initial_cost", rep.solves.empty() ? 0.0 : rep.solves.front().initial_cost},
                        {"final_cost", rep.solves.empty() ? 0.0 : rep.solves.back().final_cost},
-                       {"initialisation_solves", rep.initialisation_solves},
+                       {"initialisation_updates", rep.initialisation_updates},
                        {"initialisation_seconds", rep.initialisation_seconds}};
+  json je;
+  je["type"] = rep.estimator;
+  je["window_s"] = p.estimator.Double("window_s");
+  if (rep.estimator == "fixed_lag") {
+    const auto& u = rep.update_seconds;
+    je["updates"] = u.size();
+    je["update_latency_ms"] = {{"median", 1e3 * Quantile(u, 0.5)},
+                               {"p99", 1e3 * Quantile(u, 0.99)},
+                               {"max", u.empty() ? 0.0 : 1e3 * *std::max_element(u.begin(), u.end())}};
+    je["marginalized_states"] = rep.marginalized_states;
+  }
+  je["late_factors"] = rep.late_factors;
+  summary["estimator"] = je;
+  if (rep.health) summary["health"] = HealthJson(*rep.health);
+  summary["stopped_early"] = rep.stopped_early;
   if (!rep.covariance_error.empty()) summary["covariance_error"] = rep.covariance_error;
   summary["wall_time_s"] = rep.wall_seconds;
   summary["read_time_s"] = rep.read_seconds;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "config/validate.hpp"
+#include "estimation/solution_health.hpp"
 
 namespace kestrel {
 using config::Child;
@@ -16,36 +17,58 @@ int Pipeline::BodyIndex(const std::string& n) const {
 
 ParamSchema SolverSchema() {
   ParamSchema s;
-  s.Int("max_iterations", "", "maximum Levenberg-Marquardt iterations per solve").Default(100).Min(1);
+  s.Int("max_iterations", "", "maximum Levenberg-Marquardt iterations per solve").Default(100).Min(1).Max(100000);
   s.Double("function_tolerance", "", "relative cost change that ends a solve").Default(1e-8).Min(0);
   s.Double("gradient_tolerance", "", "max-norm of the gradient that ends a solve").Default(1e-12).Min(0);
   s.Double("parameter_tolerance", "", "relative step size that ends a solve").Default(1e-10).Min(0);
   s.Enum("linear_solver", {"sparse_normal_cholesky", "sparse_schur", "dense_qr", "dense_normal_cholesky", "iterative_schur", "cgnr"},
          "Ceres linear solver").Default("sparse_normal_cholesky");
-  s.Int("num_threads", "", "threads for Jacobian evaluation and linear algebra").Default(1).Min(1);
+  s.Double("initial_trust_region_radius", "", "Levenberg-Marquardt's first trust region (larger: closer to Gauss-Newton steps)")
+      .Default(1e12).Min(0, false);
+  s.Int("num_threads", "", "threads for Jacobian evaluation and linear algebra").Default(1).Min(1).Max(256);
   s.Bool("verbose", "print Ceres' per-iteration progress").Default(false);
+  return s;
+}
+
+ParamSchema UpdateSchema() {
+  ParamSchema s;
+  s.Double("period_s", "s", "data time between two fixed-lag updates; 0: an update at every new state").Default(0.0).Min(0).Max(3600);
+  s.Int("max_iterations", "", "Levenberg-Marquardt iterations of one update").Default(10).Min(1).Max(1000);
+  s.Double("max_time_s", "s", "solver time of one update; 0: no limit").Default(0.0).Min(0).Max(3600);
+  s.Double("initial_trust_region_radius", "", "Levenberg-Marquardt's first trust region in an update: updates start "
+           "from a warm estimate, so nearly Gauss-Newton steps (a small radius crawls on weakly observed directions)")
+      .Default(1e12).Min(0, false);
   return s;
 }
 
 ParamSchema InitializationSchema() {
   ParamSchema s;
-  s.Enum("mode", {"incremental", "predict"},
-         "incremental: while reading, solve a trailing window every `every_s` so that new states start from a "
-         "corrected estimate (as an incremental smoother would); predict: dead-reckon every state from the first")
-      .Default("incremental");
-  s.Double("window_s", "s", "length of the trailing window solved during incremental initialisation").Default(10.0).Min(0, false);
-  s.Double("every_s", "s", "data time between two window solves").Default(1.0).Min(0, false);
-  s.Int("max_iterations", "", "iterations of each window solve").Default(10).Min(1);
+  s.Enum("mode", {"fixed_lag", "predict"},
+         "fixed_lag: while reading, a fixed-lag pass (window_s, every every_s) keeps the newest states corrected, "
+         "and the final solve starts from each state as it left the pass's window; predict: every state "
+         "dead-reckoned by its motion model from the first")
+      .Default("fixed_lag");
+  s.Double("window_s", "s", "the pass's window").Default(10.0).Min(0, false).Max(3600);
+  s.Double("every_s", "s", "data time between two updates of the pass; 0: at every new state").Default(1.0).Min(0).Max(3600);
+  s.Int("max_iterations", "", "iterations of each update of the pass").Default(10).Min(1).Max(1000);
   return s;
 }
 
 ParamSchema EstimatorSchema() {
   ParamSchema s;
-  s.Enum("type", {"batch"}, "batch: every state of the run in one sparse solve").Default("batch");
-  s.Struct("solver", SolverSchema(), "Ceres solver options");
-  s.Struct("initialization", InitializationSchema(), "how the states' initial values are found before the final solve");
-  s.Int("relinearize_rounds", "", "maximum number of final solves: after each, motion models may re-linearise (e.g. re-preintegrate IMU at new biases) and ask for another; 1 never re-linearises").Default(3).Min(1);
-  s.Bool("covariance", "compute marginal covariances of every state (written to the state CSV and the summary)").Default(false);
+  s.Enum("type", {"batch", "fixed_lag"},
+         "batch: every state of the run in one sparse solve, started from a fixed-lag pass; "
+         "fixed_lag: online, the states of the last window_s solved at each update, older ones marginalised")
+      .Default("batch");
+  s.Double("window_s", "s", "fixed_lag: states older than the newest by more than this are marginalised")
+      .Default(3.0).Min(0, false).Max(3600);
+  s.Struct("update", UpdateSchema(), "fixed_lag: when the smoother updates, and its per-update budget");
+  s.Struct("initialization", InitializationSchema(), "batch: where the final solve starts");
+  s.Struct("solver", SolverSchema(), "Ceres solver options (the batch solves; the linear solver and tolerances of the updates)");
+  s.Int("relinearize_rounds", "", "maximum number of final solves: after each, motion models may re-linearise (e.g. re-preintegrate IMU at new biases) and ask for another; 1 never re-linearises").Default(3).Min(1).Max(100);
+  s.Bool("covariance", "batch: marginal covariances of every state (state CSV, summary); fixed_lag: the covariance "
+         "of the newest state at each update (real-time state CSV, NEES)").Default(false);
+  s.Struct("health", HealthSchema(), "limits of the solution checks (docs/pipeline.md, estimator.health)");
   return s;
 }
 
@@ -96,7 +119,7 @@ ParamSchema GateSchema() {
 
 ParamSchema StatesSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "states at this fixed rate, from the first motion measurement").Min(0, false).Optional();
+  s.Double("rate_hz", "Hz", "states at this fixed rate, from the first motion measurement").Min(0, false).Max(10000).Optional();
   s.String("follow", "one state at each state time of that body").Optional();
   return s;
 }

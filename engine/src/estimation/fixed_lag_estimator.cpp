@@ -1,0 +1,161 @@
+#include "estimation/fixed_lag_estimator.hpp"
+
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+#include "kestrel/so3.hpp"
+#include "pipeline/pipeline.hpp"
+
+namespace kestrel {
+
+FixedLagOptions FixedLagOptionsFrom(const Pipeline& pipeline, bool release) {
+  const Params& est = pipeline.estimator;
+  FixedLagOptions o;
+  for (const auto& b : pipeline.bodies) o.hold_newest.push_back(!b.motion);
+  o.window_s = est.Double("window_s");
+  const Params& u = est.Struct("update");
+  o.max_iterations = static_cast<int>(u.Int("max_iterations"));
+  o.max_time_s = u.Double("max_time_s");
+  o.initial_trust_region_radius = u.Double("initial_trust_region_radius");
+  o.covariance = est.Bool("covariance") && est.String("type") == "fixed_lag";
+  o.release = release;
+  return o;
+}
+
+FixedLagSmoother::LeaveFn CountLeaving(EstimatorHost& host) {
+  return [&host](const GraphFactor& f, double chi2, int dof, bool rejected) {
+    InstanceStats& st = host.stats(f.instance);
+    if (rejected) {
+      ++st.rejected;
+    } else if (chi2 >= 0) {
+      st.chi2 += chi2;
+      st.dof += dof;
+    }
+  };
+}
+
+FixedLagEstimator::FixedLagEstimator(const Pipeline& pipeline)
+    : smoother_(pipeline.estimator.Struct("solver"), FixedLagOptionsFrom(pipeline, /*release=*/true)),
+      period_(FromSeconds(pipeline.estimator.Struct("update").Double("period_s"))),
+      covariance_(pipeline.estimator.Bool("covariance")) {}
+
+void FixedLagEstimator::OnNewState(EstimatorHost& host, Time stamp) {
+  if (stopped_) return;
+  pending_ = true;
+  last_stamp_ = std::max(last_stamp_, stamp);
+  if (stamp < next_update_) return;
+  next_update_ = stamp + period_;
+  Update(host, stamp);
+}
+
+void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
+  pending_ = false;
+  host.InitialiseNewStates();
+  Graph& g = host.graph();
+  const auto leave = CountLeaving(host);
+  auto t0 = std::chrono::steady_clock::now();
+  SolveReport r = smoother_.Update(g, stamp, leave);
+  if (r.usable && !r.empty && host.Relinearize()) {
+    // IMU re-preintegrated at new biases: its factors changed; solve again.
+    SolveReport again = smoother_.Update(g, stamp, leave);
+    again.iterations += r.iterations;
+    again.initial_cost = r.initial_cost;
+    r = again;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  RunReport& rep = host.report();
+  rep.update_seconds.push_back(seconds);
+  SolutionHealth& health = host.health();
+  health.CheckSolve("fixed-lag update at " + FormatSeconds(stamp) + " s", r, /*budgeted=*/true);
+  health.CheckNewest(g);
+  RecordNewest(host);
+  ScoreConsistency(host, false);
+  if (health.diverged()) {
+    stopped_ = true;
+    rep.stopped_early = true;
+  }
+}
+
+void FixedLagEstimator::RecordNewest(EstimatorHost& host) {
+  Graph& g = host.graph();
+  RunReport& rep = host.report();
+  if (rep.realtime.size() < static_cast<std::size_t>(g.NumBodies())) {
+    rep.realtime.resize(g.NumBodies());
+    recorded_.resize(g.NumBodies(), 0);
+    scored_.resize(g.NumBodies(), 0);
+    pose_cov_.resize(g.NumBodies());
+  }
+  const Eigen::MatrixXd& P = smoother_.NewestCovariance();
+  const auto& offsets = smoother_.NewestCovarianceOffsets();
+  for (int b = 0; b < g.NumBodies(); ++b) {
+    const auto& st = g.States(b);
+    const int newest = smoother_.NewestEstimated(b);
+    if (newest < 0 || newest < recorded_[b]) continue;
+    RealtimeState rs;
+    rs.stamp = st[newest].stamp;
+    rs.x = g.Get(st[newest].ref);
+    if (covariance_ && P.size() > 0 && b < static_cast<int>(offsets.size()) && offsets[b] >= 0) {
+      const int o = offsets[b];
+      if (g.body(b).position_only) {
+        for (int i = 0; i < 3; ++i) rs.sigma[NavState::kP + i] = std::sqrt(std::max(0.0, P(o + i, o + i)));
+        rs.nees_dim = 3;
+      } else {
+        for (int i = 0; i < NavState::kTangentDim; ++i) rs.sigma[i] = std::sqrt(std::max(0.0, P(o + i, o + i)));
+        rs.nees_dim = 6;
+      }
+      // Keep the pose block for the NEES until the truth at this time has arrived.
+      pose_cov_[b].push_back(rs.nees_dim == 3 ? Eigen::MatrixXd(P.block(o, o, 3, 3))
+                                              : Eigen::MatrixXd(P.block(o, o, 6, 6)));
+    } else {
+      pose_cov_[b].push_back(Eigen::MatrixXd());
+    }
+    rep.realtime[b].push_back(rs);
+    recorded_[b] = newest + 1;
+  }
+}
+
+void FixedLagEstimator::ScoreConsistency(EstimatorHost& host, bool final_pass) {
+  RunReport& rep = host.report();
+  for (std::size_t b = 0; b < rep.realtime.size(); ++b) {
+    const TruthTrack& truth = host.truth(static_cast<int>(b));
+    auto& rt = rep.realtime[b];
+    while (scored_[b] < rt.size()) {
+      RealtimeState& rs = rt[scored_[b]];
+      if (truth.empty()) break;
+      if (!final_pass && rs.stamp > truth.last()) break;  // its truth has not arrived yet
+      Eigen::MatrixXd P = std::move(pose_cov_[b].front());
+      pose_cov_[b].pop_front();
+      ++scored_[b];
+      if (P.size() == 0) continue;
+      auto xt = truth.At(rs.stamp);
+      if (!xt) continue;
+      Eigen::VectorXd e(rs.nees_dim);
+      if (rs.nees_dim == 3) {
+        e = xt->p_W - rs.x.p_W;
+      } else {
+        // R_true = R_est Exp(e_phi), p_true = p_est + e_p (the tangent the covariance is of).
+        e.head<3>() = so3::Log(rs.x.q_WB.conjugate() * xt->q_WB);
+        e.tail<3>() = xt->p_W - rs.x.p_W;
+      }
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
+      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) continue;
+      rs.nees = e.dot(ldlt.solve(e));
+    }
+  }
+}
+
+void FixedLagEstimator::Finish(EstimatorHost& host) {
+  if (!stopped_ && pending_) Update(host, last_stamp_);
+  const auto leave = CountLeaving(host);
+  smoother_.Finish(host.graph(), leave);
+  ScoreConsistency(host, true);
+  RunReport& rep = host.report();
+  rep.marginalized_states = smoother_.marginalized_states();
+  rep.late_factors += smoother_.dropped_factors();
+  if (covariance_) host.health().CheckCovariance(smoother_.covariance_error());
+  host.health().CheckInstances(host.all_stats());
+  host.health().Finish();
+}
+
+}  // namespace kestrel

@@ -1,0 +1,50 @@
+// estimator: {type: fixed_lag}: online estimation. At each update (every new
+// state, or every update.period_s) the FixedLagSmoother solves the window
+// within its budget; the newest state of each body is recorded as estimated
+// then (the real-time trajectory); the graph keeps each state as it left the
+// window (the smoothed trajectory).
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <limits>
+
+#include "estimation/estimator.hpp"
+#include "estimation/fixed_lag_smoother.hpp"
+#include "pipeline/pipeline.hpp"
+
+namespace kestrel {
+
+/// FixedLagOptions from the validated `estimator` section.
+FixedLagOptions FixedLagOptionsFrom(const Pipeline& pipeline, bool release);
+
+/// Counts each factor leaving the window in its instance's statistics
+/// (chi2 and dof at that moment, or a gate rejection).
+FixedLagSmoother::LeaveFn CountLeaving(EstimatorHost& host);
+
+class FixedLagEstimator final : public Estimator {
+ public:
+  explicit FixedLagEstimator(const Pipeline& pipeline);
+  void OnNewState(EstimatorHost& host, Time stamp) override;
+  void Finish(EstimatorHost& host) override;
+  bool Accepts(const StateRef& s) const override { return !smoother_.IsMarginalized(s); }
+  bool Stopped() const override { return stopped_; }
+
+ private:
+  void Update(EstimatorHost& host, Time stamp);
+  void RecordNewest(EstimatorHost& host);
+  void ScoreConsistency(EstimatorHost& host, bool final_pass);
+
+  FixedLagSmoother smoother_;
+  Time period_ = 0;
+  Time next_update_ = std::numeric_limits<Time>::min();
+  Time last_stamp_ = std::numeric_limits<Time>::min();
+  bool pending_ = false;  ///< states created since the last update
+  bool covariance_ = false;
+  bool stopped_ = false;
+  std::vector<int> recorded_;  ///< per body: states recorded as real-time
+  std::vector<std::size_t> scored_;  ///< per body: real-time states scored against truth
+  std::vector<std::deque<Eigen::MatrixXd>> pose_cov_;  ///< per body: covariances of the unscored ones
+};
+
+}  // namespace kestrel

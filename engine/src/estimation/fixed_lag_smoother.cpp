@@ -1,0 +1,391 @@
+#include "estimation/fixed_lag_smoother.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace kestrel {
+
+FixedLagSmoother::FixedLagSmoother(const Params& solver, FixedLagOptions options)
+    : options_(options), solver_options_(CeresOptions(solver)) {
+  solver_options_.max_num_iterations = options_.max_iterations;
+  solver_options_.initial_trust_region_radius = options_.initial_trust_region_radius;
+  if (options_.max_time_s > 0) solver_options_.max_solver_time_in_seconds = options_.max_time_s;
+  solver_options_.minimizer_progress_to_stdout = false;
+  solver_options_.logging_type = ceres::SILENT;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.enable_fast_removal = true;
+  problem_ = std::make_unique<ceres::Problem>(po);
+}
+
+FixedLagSmoother::~FixedLagSmoother() {
+  problem_.reset();  // before the priors it points to
+}
+
+bool FixedLagSmoother::IsMarginalized(const StateRef& s) const {
+  return s.body >= 0 && s.body < static_cast<int>(first_live_.size()) && s.index < first_live_[s.body];
+}
+
+int FixedLagSmoother::window_states() const {
+  int n = 0;
+  for (std::size_t b = 0; b < first_live_.size(); ++b) n += registered_[b] - first_live_[b];
+  return n;
+}
+
+void FixedLagSmoother::RegisterState(Graph& graph, const StateRef& s) {
+  while (s.index >= registered_[s.body]) {
+    StateRef r{s.body, registered_[s.body]};
+    StateBlocks& blocks = graph.Blocks(r);
+    const bool position_only = graph.body(s.body).position_only;
+    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) {
+      problem_->AddParameterBlock(blocks.Block(k), StateBlocks::kAmbientSizes[k], k == 0 ? &manifold_ : nullptr);
+      if (position_only && k != 1) problem_->SetParameterBlockConstant(blocks.Block(k));
+      owner_[blocks.Block(k)] = {r, k, position_only};
+    }
+    ++registered_[s.body];
+  }
+}
+
+BlockInfo FixedLagSmoother::Info(double* block) const {
+  BlockInfo b;
+  b.data = block;
+  auto it = owner_.find(block);
+  if (it == owner_.end()) return b;  // not a window block: held constant
+  b.ambient = StateBlocks::kAmbientSizes[it->second.block];
+  b.quaternion = it->second.block == 0;
+  b.tangent = it->second.position_only && it->second.block != 1 ? 0 : 3;
+  return b;
+}
+
+void FixedLagSmoother::AddNewFactors(Graph& graph) {
+  if (first_live_.size() < static_cast<std::size_t>(graph.NumBodies())) {
+    first_live_.resize(graph.NumBodies(), 0);
+    registered_.resize(graph.NumBodies(), 0);
+    held_.resize(graph.NumBodies(), -1);
+  }
+  auto& factors = graph.factors();
+  for (; next_factor_ < factors.size(); ++next_factor_) {
+    GraphFactor& f = factors[next_factor_];
+    bool late = false;
+    for (const auto& s : f.states) late = late || IsMarginalized(s);
+    if (late) {  // the engine checks before adding (fixed_lag); the batch's pass leaves them to the batch
+      ++dropped_factors_;
+      continue;
+    }
+    for (const auto& s : f.states) RegisterState(graph, s);
+    if (f.rejected) continue;
+    Active a;
+    a.factor = static_cast<int>(next_factor_);
+    a.states = f.states;
+    a.id = problem_->AddResidualBlock(f.cost.get(), f.loss, graph.ParameterBlocks(f));
+    active_.push_back(std::move(a));
+    if (f.gate > 0) fresh_.push_back(static_cast<int>(next_factor_));
+  }
+  // Every body's newest state is in the window, even with no factor yet.
+  for (int b = 0; b < graph.NumBodies(); ++b) {
+    const auto& st = graph.States(b);
+    if (!st.empty()) RegisterState(graph, st.back().ref);
+  }
+}
+
+SolveReport FixedLagSmoother::SolveWindow() { return RunSolver(solver_options_, problem_.get()); }
+
+bool FixedLagSmoother::Gate(Graph& graph) {
+  bool changed = false;
+  auto& factors = graph.factors();
+  std::vector<int> still_rejected;
+  for (int i : rejected_live_) {  // re-admit what fits the new estimate
+    GraphFactor& f = factors[i];
+    const double chi2 = graph.SquaredResidual(f);
+    if (chi2 >= 0 && chi2 <= f.gate) {
+      f.rejected = false;
+      Active a;
+      a.factor = i;
+      a.states = f.states;
+      a.id = problem_->AddResidualBlock(f.cost.get(), f.loss, graph.ParameterBlocks(f));
+      active_.push_back(std::move(a));
+      changed = true;
+    } else {
+      still_rejected.push_back(i);
+    }
+  }
+  rejected_live_ = std::move(still_rejected);
+  std::set<int> reject;
+  for (int i : fresh_) {
+    GraphFactor& f = factors[i];
+    const double chi2 = graph.SquaredResidual(f);
+    if (chi2 > f.gate || chi2 < 0) reject.insert(i);
+  }
+  fresh_.clear();
+  if (!reject.empty()) {
+    std::vector<Active> keep;
+    for (auto& a : active_) {
+      if (a.factor >= 0 && reject.count(a.factor)) {
+        problem_->RemoveResidualBlock(a.id);
+        factors[a.factor].rejected = true;
+        rejected_live_.push_back(a.factor);
+      } else {
+        keep.push_back(std::move(a));
+      }
+    }
+    active_ = std::move(keep);
+    changed = true;
+  }
+  return changed;
+}
+
+std::vector<LinearTerm> FixedLagSmoother::Terms(Graph& graph, const std::vector<const Active*>& entries) const {
+  std::vector<LinearTerm> terms;
+  for (const Active* a : entries) {
+    LinearTerm t;
+    if (a->factor >= 0) {
+      GraphFactor& f = graph.factors()[a->factor];
+      t.cost = f.cost.get();
+      t.loss = f.loss;
+      t.blocks = graph.ParameterBlocks(f);
+    } else {
+      t.cost = a->prior;
+      t.blocks = a->prior->BlockPointers();
+    }
+    terms.push_back(std::move(t));
+  }
+  return terms;
+}
+
+bool FixedLagSmoother::Held(int body) const {
+  return body < static_cast<int>(options_.hold_newest.size()) && options_.hold_newest[body];
+}
+
+int FixedLagSmoother::NewestEstimated(int body) const {
+  if (body >= static_cast<int>(registered_.size())) return -1;
+  const int newest = registered_[body] - 1;
+  if (newest >= 0 && held_[body] == newest) return newest - 1 >= first_live_[body] ? newest - 1 : -1;
+  return newest;
+}
+
+void FixedLagSmoother::HoldNewest(Graph& graph) {
+  for (int b = 0; b < graph.NumBodies(); ++b) {
+    if (!Held(b)) continue;
+    const int newest = registered_[b] - 1;
+    if (held_[b] == newest) continue;
+    const bool position_only = graph.body(b).position_only;
+    auto set = [&](int index, bool constant) {
+      StateBlocks& blocks = graph.Blocks(graph.States(b)[index].ref);
+      for (int k = 0; k < StateBlocks::kNumBlocks; ++k) {
+        if (position_only && k != 1) continue;
+        if (constant) problem_->SetParameterBlockConstant(blocks.Block(k));
+        else problem_->SetParameterBlockVariable(blocks.Block(k));
+      }
+    };
+    if (held_[b] >= first_live_[b] && held_[b] < registered_[b]) set(held_[b], false);
+    if (newest >= 0) set(newest, true);
+    held_[b] = newest;
+  }
+}
+
+SolveReport FixedLagSmoother::Update(Graph& graph, Time newest, const LeaveFn& on_leave) {
+  AddNewFactors(graph);
+  HoldNewest(graph);
+  SolveReport r = SolveWindow();
+  for (int round = 0; round < options_.gate_rounds && r.usable; ++round) {
+    if (!Gate(graph)) break;
+    SolveReport again = SolveWindow();
+    again.iterations += r.iterations;
+    again.seconds += r.seconds;
+    again.initial_cost = r.initial_cost;
+    r = again;
+  }
+  if (options_.covariance) ComputeNewestCovariance(graph);
+  if (r.usable) MarginalizeBefore(graph, newest - FromSeconds(options_.window_s), on_leave);
+  return r;
+}
+
+void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveFn& on_leave) {
+  std::set<std::pair<int, int>> leaving;  // (body, index)
+  std::vector<double*> remove;
+  std::vector<int> new_first = first_live_;
+  // (a held state is its body's newest: it never leaves here)
+  for (int b = 0; b < graph.NumBodies(); ++b) {
+    const auto& st = graph.States(b);
+    int i = first_live_[b];
+    while (i + 1 < registered_[b] && st[i].stamp < cutoff) {
+      leaving.insert({b, i});
+      StateBlocks& blocks = graph.Blocks(st[i].ref);
+      for (int k = 0; k < StateBlocks::kNumBlocks; ++k) remove.push_back(blocks.Block(k));
+      ++i;
+    }
+    new_first[b] = i;
+  }
+  if (leaving.empty()) return;
+  auto touches = [&](const std::vector<StateRef>& states) {
+    for (const auto& s : states)
+      if (leaving.count({s.body, s.index})) return true;
+    return false;
+  };
+  std::vector<const Active*> involved;
+  std::vector<Active> keep;
+  for (const auto& a : active_)
+    if (touches(a.states)) involved.push_back(&a);
+  MarginalizationResult m = Marginalize(Terms(graph, involved), remove,
+                                        [this](double* b) { return Info(b); });
+  auto& factors = graph.factors();
+  std::set<const MarginalPrior*> old_priors;
+  for (const Active* a : involved) {
+    problem_->RemoveResidualBlock(a->id);
+    if (a->factor >= 0) {
+      GraphFactor& f = factors[a->factor];
+      if (on_leave) on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), false);
+      if (options_.release) f.cost.reset();
+    } else {
+      old_priors.insert(a->prior);
+    }
+  }
+  for (auto& a : active_)
+    if (!touches(a.states)) keep.push_back(std::move(a));
+  active_ = std::move(keep);
+  std::vector<int> still;
+  for (int i : rejected_live_) {
+    GraphFactor& f = factors[i];
+    if (touches(f.states)) {
+      if (on_leave) on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), true);
+      if (options_.release) f.cost.reset();
+    } else {
+      still.push_back(i);
+    }
+  }
+  rejected_live_ = std::move(still);
+  for (double* b : remove) {
+    problem_->RemoveParameterBlock(b);
+    owner_.erase(b);
+  }
+  priors_.erase(std::remove_if(priors_.begin(), priors_.end(),
+                               [&](const std::unique_ptr<MarginalPrior>& p) { return old_priors.count(p.get()) > 0; }),
+                priors_.end());
+  if (m.prior) {
+    Active a;
+    a.prior = m.prior.get();
+    for (const auto& bi : m.prior->blocks()) {
+      const Owner& o = owner_.at(bi.data);
+      if (std::find(a.states.begin(), a.states.end(), o.state) == a.states.end()) a.states.push_back(o.state);
+    }
+    a.id = problem_->AddResidualBlock(m.prior.get(), nullptr, m.prior->BlockPointers());
+    active_.push_back(std::move(a));
+    priors_.push_back(std::move(m.prior));
+  }
+  marginalized_states_ += static_cast<long>(leaving.size());
+  first_live_ = new_first;
+}
+
+void FixedLagSmoother::Finish(Graph& graph, const LeaveFn& on_leave) {
+  auto& factors = graph.factors();
+  for (const auto& a : active_)
+    if (a.factor >= 0 && on_leave) {
+      GraphFactor& f = factors[a.factor];
+      on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), false);
+    }
+  for (int i : rejected_live_)
+    if (on_leave) on_leave(factors[i], graph.SquaredResidual(factors[i]), factors[i].cost->num_residuals(), true);
+}
+
+void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {
+  newest_cov_.resize(0, 0);
+  newest_cov_offsets_.clear();
+  cov_error_.clear();
+  // Columns: every window state in time order, each body's newest state last.
+  struct Col {
+    Time stamp;
+    int body;
+    int index;
+  };
+  std::vector<Col> order, tail;
+  newest_cov_offsets_.assign(graph.NumBodies(), -1);
+  for (int b = 0; b < graph.NumBodies(); ++b) {
+    const auto& st = graph.States(b);
+    const int est = NewestEstimated(b);
+    for (int i = first_live_[b]; i < registered_[b]; ++i) {
+      if (held_[b] == i) continue;  // constant in this update: no columns
+      if (i == est) tail.push_back({st[i].stamp, b, i});
+      else order.push_back({st[i].stamp, b, i});
+    }
+  }
+  std::sort(order.begin(), order.end(), [](const Col& a, const Col& b) {
+    return a.stamp != b.stamp ? a.stamp < b.stamp : a.body < b.body;
+  });
+  std::unordered_map<const double*, int> column;
+  int n = 0;
+  auto place = [&](const Col& c) {
+    StateBlocks& blocks = graph.Blocks({c.body, c.index});
+    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) {
+      const BlockInfo bi = Info(blocks.Block(k));
+      if (bi.tangent == 0) continue;
+      column[blocks.Block(k)] = n;
+      n += bi.tangent;
+    }
+  };
+  for (const auto& c : order) place(c);
+  const int tail_start = n;
+  for (const auto& c : tail) {
+    newest_cov_offsets_[c.body] = n - tail_start;
+    place(c);
+  }
+  const int t = n - tail_start;
+  if (t == 0) return;
+  // Factors on a held state are left out: the held state is a guess, and
+  // those factors are (nearly) all its information, so leaving them out is
+  // marginalising it.
+  std::vector<const Active*> all;
+  for (const auto& a : active_) {
+    bool on_held = false;
+    for (const auto& s : a.states) on_held = on_held || held_[s.body] == s.index;
+    if (!on_held) all.push_back(&a);
+  }
+  std::vector<LinearTerm> terms = Terms(graph, all);
+  std::vector<Eigen::Triplet<double>> trip;
+  LinearizedTerm lt;
+  auto info = [this](double* b) { return Info(b); };
+  for (const auto& term : terms) {
+    if (!Linearize(term, info, &lt)) continue;
+    for (std::size_t a = 0; a < term.blocks.size(); ++a) {
+      if (lt.J[a].size() == 0) continue;
+      const int ca = column.at(term.blocks[a]);
+      for (std::size_t c = 0; c < term.blocks.size(); ++c) {
+        if (lt.J[c].size() == 0) continue;
+        const int cc = column.at(term.blocks[c]);
+        if (cc > ca) continue;  // lower triangle
+        const Eigen::MatrixXd blk = lt.J[a].transpose() * lt.J[c];
+        for (int i = 0; i < blk.rows(); ++i)
+          for (int j = 0; j < blk.cols(); ++j)
+            if (ca + i >= cc + j) trip.emplace_back(ca + i, cc + j, blk(i, j));
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> H(n, n);
+  H.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt(H);
+  if (ldlt.info() != Eigen::Success) {
+    cov_error_ = "the window's information matrix could not be factorised";
+    return;
+  }
+  const Eigen::VectorXd D = ldlt.vectorD().tail(t);
+  if (!(D.array() > 0).all() || !D.allFinite()) {
+    cov_error_ = "the window's information is not positive definite (some direction of the newest state is not observed)";
+    return;
+  }
+  // The trailing block of the unit lower factor (its strict lower part is stored).
+  Eigen::MatrixXd L = Eigen::MatrixXd::Identity(t, t);
+  const auto& Ls = ldlt.matrixL().nestedExpression();
+  for (int j = tail_start; j < n; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Ls, j); it; ++it)
+      if (it.row() > j) L(it.row() - tail_start, j - tail_start) = it.value();
+  // Schur complement of the older states: L_TT D_T L_TT^T; its inverse is the marginal.
+  Eigen::MatrixXd Linv = L.triangularView<Eigen::UnitLower>().solve(Eigen::MatrixXd::Identity(t, t));
+  newest_cov_ = Linv.transpose() * D.cwiseInverse().asDiagonal() * Linv;
+}
+
+}  // namespace kestrel

@@ -1,0 +1,60 @@
+// What a run reports: per-instance counts, solves, fixed-lag updates, the
+// real-time trajectory, consistency against truth and the health checks.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimation/solve_report.hpp"
+#include "evaluation/trajectory_metrics.hpp"
+#include "kestrel/nav_state.hpp"
+
+namespace kestrel {
+
+class SolutionHealth;
+
+/// Counts for one factor instance (or a body's motion model or prior).
+struct InstanceStats {
+  std::string name;
+  std::string plugin;
+  std::string kind;  ///< "factor", "motion", "prior"
+  long measurements = 0;  ///< seen on its topic
+  long factors = 0;       ///< added to the graph
+  long rejected = 0;      ///< by the chi-square gate
+  std::map<std::string, long> skipped;  ///< reason -> count
+  double chi2 = 0;        ///< sum of r^T r at the solution over active factors
+  long dof = 0;           ///< sum of residual dimensions of active factors
+};
+
+/// One state of the real-time trajectory: as estimated when it was its body's newest.
+struct RealtimeState {
+  Time stamp = 0;
+  NavState x;
+  NavState::Tangent sigma = NavState::Tangent::Constant(std::numeric_limits<double>::quiet_NaN());
+  double nees = std::numeric_limits<double>::quiet_NaN();  ///< against truth, when both exist
+  int nees_dim = 0;
+};
+
+struct RunReport {
+  std::string estimator;  ///< "batch" or "fixed_lag"
+  std::vector<SolveReport> solves;  ///< the final (batch) solves
+  int initialisation_updates = 0;   ///< batch: fixed-lag updates of the initialisation pass
+  double initialisation_seconds = 0;
+  std::vector<double> update_seconds;  ///< fixed-lag: latency of each update
+  long marginalized_states = 0;
+  long late_factors = 0;  ///< factors on states already marginalised (dropped, counted per instance)
+  std::vector<std::vector<RealtimeState>> realtime;  ///< fixed-lag: per body
+  std::vector<InstanceStats> instances;
+  double wall_seconds = 0;
+  double read_seconds = 0;
+  long measurements = 0;
+  Time first_stamp = 0, last_stamp = 0;
+  std::vector<std::vector<NavState::Tangent>> sigmas;  ///< per body, per state (may be empty)
+  std::string covariance_error;
+  std::shared_ptr<SolutionHealth> health;
+  bool stopped_early = false;  ///< diverged: reading stopped
+};
+
+}  // namespace kestrel

@@ -1,0 +1,71 @@
+// Checks of every solve and of the solution it leaves (never a silently wrong
+// answer): termination, cost growth, non-finite values, states past
+// documented limits, biases far outside their priors, chi2/dof per factor
+// instance, covariance. Findings are warnings or "diverged"; a diverged run
+// ends with its own exit status (docs/pipeline.md, "estimator.health").
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "estimation/solve_report.hpp"
+#include "graph/graph.hpp"
+#include "kestrel/params.hpp"
+
+namespace kestrel {
+
+struct BodyConfig;
+struct InstanceStats;
+
+struct HealthFinding {
+  enum Level { kWarning, kDiverged } level = kWarning;
+  std::string check;    ///< short id: "termination", "cost_growth", "non_finite", "speed", ...
+  std::string subject;  ///< the stage, state or instance it concerns
+  std::string message;  ///< full sentence for the console
+  long count = 1;       ///< how often (repeated findings of one check and subject are merged)
+};
+
+class SolutionHealth {
+ public:
+  /// `limits`: validated HealthSchema() values; `bodies`: for the bias priors.
+  SolutionHealth(const Params& limits, const std::vector<BodyConfig>& bodies);
+
+  /// One solve: `stage` names it ("final solve 2", "update at 12.3 s", ...).
+  /// `budgeted`: the solve had an iteration/time budget (fixed-lag updates), so
+  /// NO_CONVERGENCE is counted, not reported each time.
+  void CheckSolve(const std::string& stage, const SolveReport& r, bool budgeted = false);
+  /// States [from, to) of every body (to == -1: to the end).
+  void CheckStates(const Graph& g, const std::vector<int>& from, const std::vector<int>& to);
+  /// The newest state of every body.
+  void CheckNewest(const Graph& g);
+  void CheckInstances(const std::vector<InstanceStats>& instances);
+  void CheckCovariance(const std::string& error);
+  /// Budgeted solves: how many ended NO_CONVERGENCE; a warning past the limit.
+  void Finish();
+
+  bool diverged() const;
+  const std::vector<HealthFinding>& findings() const { return findings_; }
+  long budget_hits() const { return budget_hits_; }
+  long budgeted_solves() const { return budgeted_solves_; }
+  /// "ok", "warnings" or "diverged".
+  std::string Status() const;
+
+ private:
+  void Add(HealthFinding::Level level, const std::string& check, const std::string& subject, const std::string& message);
+  void CheckState(const Graph& g, int body, int index);
+
+  double max_speed_, max_position_, max_accel_bias_, max_gyro_bias_, bias_sigmas_;
+  double chi2_low_, chi2_high_;
+  long min_dof_;
+  double budget_fraction_;
+  std::vector<Eigen::Vector3d> ba_sigma_, bg_sigma_;
+  std::vector<HealthFinding> findings_;
+  std::map<std::pair<std::string, std::string>, std::size_t> index_;
+  long budget_hits_ = 0, budgeted_solves_ = 0;
+};
+
+/// The `estimator.health` section.
+ParamSchema HealthSchema();
+
+}  // namespace kestrel
