@@ -115,6 +115,7 @@ kestrel_test(e2e_tests
   e2e/robust_loss_test.cpp
   e2e/experiment_test.cpp
   e2e/simulate_cli_test.cpp
+  e2e/estimators_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
 # The SDK: install, then build and test the out-of-tree examples against it.
