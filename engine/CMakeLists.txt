@@ -26,6 +26,7 @@ add_library(kestrel SHARED
   src/estimation/session.cpp
   src/estimation/solution_health.cpp
   src/estimation/solve_report.cpp
+  src/estimation/window_solver.cpp
   src/estimation/state_prior.cpp
   src/evaluation/trajectory_metrics.cpp
   src/evaluation/truth_track.cpp

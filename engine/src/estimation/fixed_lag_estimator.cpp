@@ -56,7 +56,10 @@ void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
   const auto leave = CountLeaving(host);
   auto t0 = std::chrono::steady_clock::now();
   SolveReport r = smoother_.Update(g, stamp, leave);
-  if (r.usable && !r.empty && host.Relinearize()) {
+  const auto tr = std::chrono::steady_clock::now();
+  const bool relinearized = r.usable && !r.empty && host.Relinearize();
+  relinearize_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
+  if (relinearized) {
     // IMU re-preintegrated at new biases: its factors changed; solve again.
     SolveReport again = smoother_.Update(g, stamp, leave);
     again.iterations += r.iterations;
@@ -152,6 +155,10 @@ void FixedLagEstimator::Finish(EstimatorHost& host) {
   ScoreConsistency(host, true);
   RunReport& rep = host.report();
   rep.marginalized_states = smoother_.marginalized_states();
+  const auto& t = smoother_.timing();
+  rep.update_seconds_by_part = {{"add", t.add}, {"solve", t.solve}, {"gate", t.gate}, {"covariance", t.covariance},
+                                {"marginalize", t.marginalize}, {"relinearize", relinearize_seconds_}};
+  rep.update_iterations = t.iterations;
   rep.late_factors += smoother_.dropped_factors();
   if (covariance_) host.health().CheckCovariance(smoother_.covariance_error());
   host.health().CheckInstances(host.all_stats());

@@ -42,6 +42,7 @@ class FixedLagEstimator final : public Estimator {
   bool pending_ = false;  ///< states created since the last update
   bool covariance_ = false;
   bool stopped_ = false;
+  double relinearize_seconds_ = 0;
   std::vector<int> recorded_;  ///< per body: states recorded as real-time
   std::vector<std::size_t> scored_;  ///< per body: real-time states scored against truth
   std::vector<std::deque<Eigen::MatrixXd>> pose_cov_;  ///< per body: covariances of the unscored ones

@@ -3,30 +3,23 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
 
 namespace kestrel {
 
-FixedLagSmoother::FixedLagSmoother(const Params& solver, FixedLagOptions options)
-    : options_(options), solver_options_(CeresOptions(solver)) {
-  solver_options_.max_num_iterations = options_.max_iterations;
+FixedLagSmoother::FixedLagSmoother(const Params& solver, FixedLagOptions options) : options_(std::move(options)) {
+  solver_options_.max_iterations = options_.max_iterations;
+  solver_options_.max_time_s = options_.max_time_s;
   solver_options_.initial_trust_region_radius = options_.initial_trust_region_radius;
-  if (options_.max_time_s > 0) solver_options_.max_solver_time_in_seconds = options_.max_time_s;
-  solver_options_.minimizer_progress_to_stdout = false;
-  solver_options_.logging_type = ceres::SILENT;
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.enable_fast_removal = true;
-  problem_ = std::make_unique<ceres::Problem>(po);
+  solver_options_.function_tolerance = solver.Double("function_tolerance");
+  solver_options_.gradient_tolerance = solver.Double("gradient_tolerance");
+  solver_options_.parameter_tolerance = solver.Double("parameter_tolerance");
 }
 
-FixedLagSmoother::~FixedLagSmoother() {
-  problem_.reset();  // before the priors it points to
-}
+FixedLagSmoother::~FixedLagSmoother() = default;
 
 bool FixedLagSmoother::IsMarginalized(const StateRef& s) const {
   return s.body >= 0 && s.body < static_cast<int>(first_live_.size()) && s.index < first_live_[s.body];
@@ -43,11 +36,7 @@ void FixedLagSmoother::RegisterState(Graph& graph, const StateRef& s) {
     StateRef r{s.body, registered_[s.body]};
     StateBlocks& blocks = graph.Blocks(r);
     const bool position_only = graph.body(s.body).position_only;
-    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) {
-      problem_->AddParameterBlock(blocks.Block(k), StateBlocks::kAmbientSizes[k], k == 0 ? &manifold_ : nullptr);
-      if (position_only && k != 1) problem_->SetParameterBlockConstant(blocks.Block(k));
-      owner_[blocks.Block(k)] = {r, k, position_only};
-    }
+    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) owner_[blocks.Block(k)] = {r, k, position_only};
     ++registered_[s.body];
   }
 }
@@ -83,7 +72,6 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
     Active a;
     a.factor = static_cast<int>(next_factor_);
     a.states = f.states;
-    a.id = problem_->AddResidualBlock(f.cost.get(), f.loss, graph.ParameterBlocks(f));
     active_.push_back(std::move(a));
     if (f.gate > 0) fresh_.push_back(static_cast<int>(next_factor_));
   }
@@ -94,7 +82,11 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
   }
 }
 
-SolveReport FixedLagSmoother::SolveWindow() { return RunSolver(solver_options_, problem_.get()); }
+SolveReport FixedLagSmoother::SolveWindow(Graph& graph) {
+  std::vector<const Active*> all;
+  for (const auto& a : active_) all.push_back(&a);
+  return window_solver_.Solve(Terms(graph, all), [this](double* b) { return SolveInfo(b); }, solver_options_);
+}
 
 bool FixedLagSmoother::Gate(Graph& graph) {
   bool changed = false;
@@ -108,7 +100,6 @@ bool FixedLagSmoother::Gate(Graph& graph) {
       Active a;
       a.factor = i;
       a.states = f.states;
-      a.id = problem_->AddResidualBlock(f.cost.get(), f.loss, graph.ParameterBlocks(f));
       active_.push_back(std::move(a));
       changed = true;
     } else {
@@ -127,7 +118,6 @@ bool FixedLagSmoother::Gate(Graph& graph) {
     std::vector<Active> keep;
     for (auto& a : active_) {
       if (a.factor >= 0 && reject.count(a.factor)) {
-        problem_->RemoveResidualBlock(a.id);
         factors[a.factor].rejected = true;
         rejected_live_.push_back(a.factor);
       } else {
@@ -170,39 +160,45 @@ int FixedLagSmoother::NewestEstimated(int body) const {
 }
 
 void FixedLagSmoother::HoldNewest(Graph& graph) {
-  for (int b = 0; b < graph.NumBodies(); ++b) {
-    if (!Held(b)) continue;
-    const int newest = registered_[b] - 1;
-    if (held_[b] == newest) continue;
-    const bool position_only = graph.body(b).position_only;
-    auto set = [&](int index, bool constant) {
-      StateBlocks& blocks = graph.Blocks(graph.States(b)[index].ref);
-      for (int k = 0; k < StateBlocks::kNumBlocks; ++k) {
-        if (position_only && k != 1) continue;
-        if (constant) problem_->SetParameterBlockConstant(blocks.Block(k));
-        else problem_->SetParameterBlockVariable(blocks.Block(k));
-      }
-    };
-    if (held_[b] >= first_live_[b] && held_[b] < registered_[b]) set(held_[b], false);
-    if (newest >= 0) set(newest, true);
-    held_[b] = newest;
-  }
+  for (int b = 0; b < graph.NumBodies(); ++b)
+    if (Held(b)) held_[b] = registered_[b] - 1;
+}
+
+BlockInfo FixedLagSmoother::SolveInfo(double* block) const {
+  BlockInfo b = Info(block);
+  auto it = owner_.find(block);
+  if (it != owner_.end() && held_[it->second.state.body] == it->second.state.index) b.tangent = 0;
+  return b;
 }
 
 SolveReport FixedLagSmoother::Update(Graph& graph, Time newest, const LeaveFn& on_leave) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   AddNewFactors(graph);
   HoldNewest(graph);
-  SolveReport r = SolveWindow();
+  const auto t1 = Clock::now();
+  SolveReport r = SolveWindow(graph);
+  const auto t2 = Clock::now();
   for (int round = 0; round < options_.gate_rounds && r.usable; ++round) {
     if (!Gate(graph)) break;
-    SolveReport again = SolveWindow();
+    SolveReport again = SolveWindow(graph);
     again.iterations += r.iterations;
     again.seconds += r.seconds;
     again.initial_cost = r.initial_cost;
     r = again;
   }
+  const auto t3 = Clock::now();
   if (options_.covariance) ComputeNewestCovariance(graph);
+  const auto t4 = Clock::now();
   if (r.usable) MarginalizeBefore(graph, newest - FromSeconds(options_.window_s), on_leave);
+  const auto t5 = Clock::now();
+  auto sec = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  timing_.add += sec(t0, t1);
+  timing_.solve += sec(t1, t2);
+  timing_.iterations += r.iterations;
+  timing_.gate += sec(t2, t3);
+  timing_.covariance += sec(t3, t4);
+  timing_.marginalize += sec(t4, t5);
   return r;
 }
 
@@ -237,7 +233,6 @@ void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveF
   auto& factors = graph.factors();
   std::set<const MarginalPrior*> old_priors;
   for (const Active* a : involved) {
-    problem_->RemoveResidualBlock(a->id);
     if (a->factor >= 0) {
       GraphFactor& f = factors[a->factor];
       if (on_leave) on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), false);
@@ -260,10 +255,7 @@ void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveF
     }
   }
   rejected_live_ = std::move(still);
-  for (double* b : remove) {
-    problem_->RemoveParameterBlock(b);
-    owner_.erase(b);
-  }
+  for (double* b : remove) owner_.erase(b);
   priors_.erase(std::remove_if(priors_.begin(), priors_.end(),
                                [&](const std::unique_ptr<MarginalPrior>& p) { return old_priors.count(p.get()) > 0; }),
                 priors_.end());
@@ -274,7 +266,6 @@ void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveF
       const Owner& o = owner_.at(bi.data);
       if (std::find(a.states.begin(), a.states.end(), o.state) == a.states.end()) a.states.push_back(o.state);
     }
-    a.id = problem_->AddResidualBlock(m.prior.get(), nullptr, m.prior->BlockPointers());
     active_.push_back(std::move(a));
     priors_.push_back(std::move(m.prior));
   }

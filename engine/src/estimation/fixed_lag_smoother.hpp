@@ -1,13 +1,10 @@
-// Fixed-lag smoothing over the graph: a persistent Ceres problem holds the
-// states of the last `window_s` seconds and the factors on them. Each update
+// Fixed-lag smoothing over the graph: the smoother keeps the states of the
+// last `window_s` seconds and the factors on them (window_solver.hpp solves them). Each update
 // adds the graph's new factors, solves within a budget (iterations, time),
 // applies the chi-square gate to the new factors, and marginalises the states
 // that left the window into a dense prior on the states they connect to
 // (marginalization.hpp), never dropping their information. It knows no sensor.
 #pragma once
-
-#include <ceres/problem.h>
-#include <ceres/solver.h>
 
 #include <Eigen/Core>
 #include <functional>
@@ -17,8 +14,8 @@
 
 #include "estimation/marginalization.hpp"
 #include "estimation/solve_report.hpp"
+#include "estimation/window_solver.hpp"
 #include "graph/graph.hpp"
-#include "graph/right_quaternion_manifold.hpp"
 #include "kestrel/params.hpp"
 
 namespace kestrel {
@@ -40,7 +37,7 @@ struct FixedLagOptions {
 
 class FixedLagSmoother {
  public:
-  /// `solver`: validated SolverSchema() values (linear solver, threads, tolerances).
+  /// `solver`: validated SolverSchema() values (the tolerances).
   FixedLagSmoother(const Params& solver, FixedLagOptions options);
   ~FixedLagSmoother();
 
@@ -73,6 +70,13 @@ class FixedLagSmoother {
   /// (the newest, or the one before it when the body's newest is held); -1: none.
   int NewestEstimated(int body) const;
 
+  /// Where the updates' time went (s, summed over updates).
+  struct Timing {
+    double add = 0, solve = 0, gate = 0, covariance = 0, marginalize = 0;
+    long iterations = 0;
+  };
+  const Timing& timing() const { return timing_; }
+
   long marginalized_states() const { return marginalized_states_; }
   long dropped_factors() const { return dropped_factors_; }  ///< on states already marginalised
   int window_states() const;
@@ -80,7 +84,6 @@ class FixedLagSmoother {
 
  private:
   struct Active {
-    ceres::ResidualBlockId id = nullptr;
     int factor = -1;  ///< graph factor index, or -1 for a marginal prior
     MarginalPrior* prior = nullptr;
     std::vector<StateRef> states;
@@ -89,7 +92,9 @@ class FixedLagSmoother {
   void HoldNewest(Graph& graph);
   bool Held(int body) const;
   void AddNewFactors(Graph& graph);
-  SolveReport SolveWindow();
+  SolveReport SolveWindow(Graph& graph);
+  /// As Info, with the held states constant.
+  BlockInfo SolveInfo(double* block) const;
   bool Gate(Graph& graph);
   void ComputeNewestCovariance(Graph& graph);
   void MarginalizeBefore(Graph& graph, Time cutoff, const LeaveFn& on_leave);
@@ -97,9 +102,8 @@ class FixedLagSmoother {
   std::vector<LinearTerm> Terms(Graph& graph, const std::vector<const Active*>& entries) const;
 
   FixedLagOptions options_;
-  ceres::Solver::Options solver_options_;
-  std::unique_ptr<ceres::Problem> problem_;
-  RightQuaternionManifold manifold_;
+  WindowSolverOptions solver_options_;
+  WindowSolver window_solver_;
   std::vector<int> first_live_;     ///< per body: index of the oldest state not marginalised
   std::vector<int> registered_;     ///< per body: states whose blocks are in the problem
   std::vector<int> held_;           ///< per body: the state held constant (-1: none)
@@ -117,6 +121,7 @@ class FixedLagSmoother {
   Eigen::MatrixXd newest_cov_;
   std::vector<int> newest_cov_offsets_;
   std::string cov_error_;
+  Timing timing_;
   long marginalized_states_ = 0;
   long dropped_factors_ = 0;
 };

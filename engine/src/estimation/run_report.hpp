@@ -44,6 +44,8 @@ struct RunReport {
   double initialisation_seconds = 0;
   std::vector<double> update_seconds;  ///< fixed-lag: latency of each update
   long marginalized_states = 0;
+  long update_iterations = 0;  ///< fixed-lag: solver iterations over all updates
+  std::map<std::string, double> update_seconds_by_part;  ///< fixed-lag: add, solve, gate, covariance, marginalize, relinearize
   long late_factors = 0;  ///< factors on states already marginalised (dropped, counted per instance)
   std::vector<std::vector<RealtimeState>> realtime;  ///< fixed-lag: per body
   std::vector<InstanceStats> instances;

@@ -286,6 +286,8 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
                                {"p99", 1e3 * Quantile(u, 0.99)},
                                {"max", u.empty() ? 0.0 : 1e3 * *std::max_element(u.begin(), u.end())}};
     je["marginalized_states"] = rep.marginalized_states;
+    je["update_seconds_by_part"] = rep.update_seconds_by_part;
+    je["update_iterations"] = rep.update_iterations;
   }
   je["late_factors"] = rep.late_factors;
   summary["estimator"] = je;

@@ -23,8 +23,10 @@ ParamSchema SolverSchema() {
   s.Double("parameter_tolerance", "", "relative step size that ends a solve").Default(1e-10).Min(0);
   s.Enum("linear_solver", {"sparse_normal_cholesky", "sparse_schur", "dense_qr", "dense_normal_cholesky", "iterative_schur", "cgnr"},
          "Ceres linear solver").Default("sparse_normal_cholesky");
-  s.Double("initial_trust_region_radius", "", "Levenberg-Marquardt's first trust region (larger: closer to Gauss-Newton steps)")
-      .Default(1e12).Min(0, false);
+  s.Double("initial_trust_region_radius", "", "Levenberg-Marquardt's first trust region of the final solves (larger: "
+           "closer to Gauss-Newton steps; Ceres' default, since a start far from the solution or a weakly observed "
+           "direction needs the damping)")
+      .Default(1e4).Min(0, false);
   s.Int("num_threads", "", "threads for Jacobian evaluation and linear algebra").Default(1).Min(1).Max(256);
   s.Bool("verbose", "print Ceres' per-iteration progress").Default(false);
   return s;
