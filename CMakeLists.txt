@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(KESTREL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(KESTREL_BUILD_BENCHMARKS "Build the micro-benchmarks (needs Google Benchmark: libbenchmark-dev)" ON)
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/kestrel, lib/libkestrel.so,
@@ -35,6 +36,9 @@ add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(examples/figure8)
 add_subdirectory(examples/uav_ugv)
+if(KESTREL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 
 # The SDK: find_package(Kestrel) gives kestrel::kestrel and kestrel_add_plugin().
 include(CMakePackageConfigHelpers)

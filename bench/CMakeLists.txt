@@ -1,0 +1,20 @@
+# Micro-benchmarks (Google Benchmark, Debian libbenchmark-dev). Built by default
+# when the package is present; run by scripts/bench.sh, never by the test suite.
+# docs/performance.md has the figures.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(WARNING "Kestrel: Google Benchmark not found (Debian package libbenchmark-dev; "
+    "scripts/install-deps.sh installs it): the micro-benchmarks (kestrel_bench_*) are not built. "
+    "Everything else builds as usual.")
+  return()
+endif()
+message(STATUS "Kestrel: Google Benchmark ${benchmark_VERSION}: building kestrel_bench_preintegration")
+
+# Plugin internals are benchmarked by compiling the plugin's source in, as the
+# plugin tests do (tests/CMakeLists.txt).
+set(KESTREL_BENCH_PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)
+add_executable(kestrel_bench_preintegration
+  preintegration_bench.cpp
+  ${KESTREL_BENCH_PLUGIN_DIR}/imu_preintegration/preintegration.cpp)
+target_include_directories(kestrel_bench_preintegration PRIVATE ${KESTREL_BENCH_PLUGIN_DIR})
+target_link_libraries(kestrel_bench_preintegration PRIVATE kestrel benchmark::benchmark)
