@@ -24,6 +24,8 @@ add_library(kestrel SHARED
   src/estimation/fixed_lag_smoother.cpp
   src/estimation/marginalization.cpp
   src/estimation/session.cpp
+  src/estimation/session_association.cpp
+  src/estimation/session_initial_values.cpp
   src/estimation/solution_health.cpp
   src/estimation/solve_report.cpp
   src/estimation/window_solver.cpp

@@ -1,0 +1,162 @@
+// Session: how a factor reaches graph states (docs/pipeline.md 15.2): exact
+// time through the motion model's predictor or by interpolation, or the
+// nearest state; factors on states an estimator no longer accepts are counted
+// as late.
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include "estimation/session.hpp"
+
+namespace kestrel {
+
+bool Session::Accepts(const StateRef& s, InstanceStats& st) {
+  if (estimator_->Accepts(s)) return true;
+  ++st.skipped["late: its state had already left the fixed-lag window (marginalised)"];
+  ++report_.late_factors;
+  return false;
+}
+
+void Session::AddAt(Time stamp, const std::vector<int>& bodies,
+                    std::unique_ptr<StateResidual> residual, const Measurement* m) {
+  const std::string& who = stats_.at(current_instance_).name;
+  if (!residual || residual->NumStates() != static_cast<int>(bodies.size()))
+    throw PluginError("factor instance '" + who + "': AddAt with " + std::to_string(bodies.size()) +
+                      " bodies for a residual on " +
+                      (residual ? std::to_string(residual->NumStates()) : "no") + " states");
+  for (int b : bodies)
+    if (b < 0 || b >= graph_.NumBodies())
+      throw PluginError("factor instance '" + who + "': AddAt on an unknown body id " + std::to_string(b));
+  Request r{stamp, bodies, std::shared_ptr<StateResidual>(std::move(residual)), current_instance_,
+            m ? m->origin : std::string()};
+  if (!TryResolve(r, data_done_)) pending_.push_back(std::move(r));
+}
+
+bool Session::TryResolve(Request& r, bool final_pass) {
+  InstanceStats& st = stats_.at(r.instance);
+  const Instance& inst = instances_.at(r.instance);
+  std::vector<StateRef> refs;
+  std::vector<Time> times;
+  std::vector<StateCost::Slot> slots;
+  for (int b : r.bodies) {
+    const BodyRuntime& br = bodies_[b];
+    const auto& states = graph_.States(b);
+    int idx = graph_.StateAtOrBefore(b, r.stamp);
+    if (idx < 0) {
+      ++st.skipped["before the first state of " + br.cfg->name];
+      return true;
+    }
+    const StateInfo& si = states[idx];
+    if (!Accepts(si.ref, st)) return true;
+    Time period = br.period > 0 ? br.period
+                 : (!br.cfg->follow.empty() ? bodies_[pipeline_.BodyIndex(br.cfg->follow)].period : 0);
+    StateCost::Slot slot;
+    const bool is_last = idx + 1 == static_cast<int>(states.size());
+    if (si.stamp == r.stamp) {
+      refs.push_back(si.ref);
+    } else if (br.motion && !inst.nearest) {
+      // Exact: predict the state at the measurement's time from the one before.
+      if (is_last && final_pass && period > 0 && r.stamp - si.stamp > period) {
+        ++st.skipped["after the last state of " + br.cfg->name];
+        return true;
+      }
+      // Motion data must reach the measurement: not past the IMU's end, not
+      // across an outage (a gap longer than a state period).
+      if (r.stamp - br.last_motion_stamp > period || r.stamp - si.stamp > 2 * period) {
+        ++st.skipped["no motion data at the measurement time of " + br.cfg->name];
+        return true;
+      }
+      auto pred = br.motion->Predictor(si.stamp, r.stamp, graph_.Get(si.ref));
+      if (!pred) {
+        ++st.skipped["no motion data to predict " + br.cfg->name + " at the measurement time"];
+        return true;
+      }
+      slot.predictor = std::move(pred);
+      refs.push_back(si.ref);
+    } else {
+      if (is_last && !final_pass) return false;  // wait for the next state
+      if (is_last) {
+        if (period > 0 && r.stamp - si.stamp > period / 2) {
+          ++st.skipped["after the last state of " + br.cfg->name];
+          return true;
+        }
+        refs.push_back(si.ref);
+      } else if (inst.nearest) {
+        const StateInfo& next = states[idx + 1];
+        refs.push_back(next.stamp - r.stamp < r.stamp - si.stamp ? next.ref : si.ref);
+      } else {
+        // Exact for a body without a motion model: interpolate its two states.
+        const StateInfo& next = states[idx + 1];
+        slot.bases = 2;
+        slot.alpha = ToSeconds(r.stamp - si.stamp) / ToSeconds(next.stamp - si.stamp);
+        refs.push_back(si.ref);
+        refs.push_back(next.ref);
+      }
+    }
+    times.push_back(slot.predictor || slot.bases == 2 ? r.stamp : states[refs.back().index].stamp);
+    slots.push_back(std::move(slot));
+  }
+  GraphFactor f;
+  f.cost = std::make_unique<StateCost>(r.residual, std::move(slots));
+  f.states = std::move(refs);
+  f.slot_times = std::move(times);
+  f.instance = r.instance;
+  f.loss = inst.loss.get();
+  f.stamp = r.stamp;
+  f.origin = r.origin;
+  if (inst.gate > 0)
+    f.gate = boost::math::quantile(boost::math::chi_squared(r.residual->Dimension()), inst.gate);
+  graph_.AddFactor(std::move(f));
+  ++st.factors;
+  return true;
+}
+
+void Session::AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateResidual> residual,
+                    const Measurement* m) {
+  const std::string& who = stats_.at(current_instance_).name;
+  if (!residual || residual->NumStates() != static_cast<int>(states.size()))
+    throw PluginError("'" + who + "': AddOn with " + std::to_string(states.size()) +
+                      " states for a residual on " +
+                      (residual ? std::to_string(residual->NumStates()) : "no") + " states");
+  std::vector<Time> times;
+  for (const auto& s : states) {
+    if (s.body < 0 || s.body >= graph_.NumBodies() || s.index < 0 ||
+        s.index >= static_cast<int>(graph_.States(s.body).size()))
+      throw PluginError("'" + who + "': AddOn on a state that does not exist");
+    times.push_back(graph_.States(s.body)[s.index].stamp);
+  }
+  for (const auto& s : states)
+    if (!Accepts(s, stats_.at(current_instance_))) return;
+  const Instance& inst = instances_.at(current_instance_);
+  GraphFactor f;
+  f.cost = std::make_unique<StateCost>(std::shared_ptr<StateResidual>(std::move(residual)),
+                                       std::vector<StateCost::Slot>(states.size()));
+  f.states = states;
+  f.slot_times = times;
+  f.instance = current_instance_;
+  f.loss = inst.loss.get();
+  f.stamp = times.empty() ? 0 : times.back();
+  f.origin = m ? m->origin : std::string();
+  if (inst.gate > 0)
+    f.gate = boost::math::quantile(boost::math::chi_squared(f.cost->num_residuals()), inst.gate);
+  graph_.AddFactor(std::move(f));
+  ++stats_[current_instance_].factors;
+}
+
+void Session::Skip(const Measurement&, const std::string& reason) {
+  ++stats_.at(current_instance_).skipped[reason];
+}
+
+void Session::RefreshPredictors() {
+  for (auto& f : graph_.factors()) {
+    if (!f.cost) continue;  // released by the fixed-lag smoother
+    auto& slots = f.cost->slots();
+    for (std::size_t k = 0, b = 0; k < slots.size(); b += slots[k].bases, ++k) {
+      if (!slots[k].predictor) continue;
+      const StateRef& s = f.states[b];
+      const BodyRuntime& br = bodies_[s.body];
+      auto pred = br.motion->Predictor(graph_.States(s.body)[s.index].stamp, f.slot_times[k], graph_.Get(s));
+      if (pred) slots[k].predictor = std::move(pred);
+    }
+  }
+}
+
+}  // namespace kestrel
