@@ -24,10 +24,14 @@
 namespace kestrel {
 namespace {
 
-Params DefaultSolver() {
+/// Tight tolerances: both estimators must reach the minimum of the quadratic.
+Params TightSolver() {
   DiagnosticSink sink;
-  config::Node empty = config::Node::Map({"<test>"});
-  Params p = config::Validate(empty, SolverSchema(), "solver", sink);
+  config::Node node = config::ParseYaml(
+      "function_tolerance: 1.0e-16\ngradient_tolerance: 1.0e-16\nparameter_tolerance: 1.0e-16\n"
+      "initial_trust_region_radius: 1.0e12\n",
+      "<test>");
+  Params p = config::Validate(node, SolverSchema(), "solver", sink);
   sink.ThrowIfAny();
   return p;
 }
@@ -267,7 +271,7 @@ TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) 
     for (int s : factors[k].states) gf.states.push_back({0, s});
     g.AddFactor(std::move(gf));
   };
-  Params solver = DefaultSolver();
+  Params solver = TightSolver();
   // Fixed lag: one update per state, window 1 s (10 states), a tight budget that converges.
   Graph fl;
   fl.AddBody("chain", false);

@@ -56,8 +56,15 @@ void BatchEstimator::OnNewState(EstimatorHost& host, Time stamp) {
 
 void BatchEstimator::Finish(EstimatorHost& host) {
   RunReport& rep = host.report();
-  Solve(host);
+  const bool had_pass = pass_ != nullptr;
+  pass_.reset();
+  if (stopped_) return;
+  host.InitialiseNewStates();  // the states after the pass's last update (all of them without a pass)
+  host.RefreshPredictors();
   Graph& g = host.graph();
+  rep.start = had_pass ? "fixed_lag" : "predict";
+  if (had_pass && pipeline_.estimator.Struct("initialization").Bool("compare_predict")) ChooseStart(host);
+  Solve(host);
   // Chi2 per instance at the solution, over the factors in it.
   for (auto& f : g.factors()) {
     if (f.rejected || !f.cost) continue;
@@ -73,6 +80,47 @@ void BatchEstimator::Finish(EstimatorHost& host) {
   }
   health.CheckInstances(host.all_stats());
   health.Finish();
+}
+
+namespace {
+std::vector<std::vector<NavState>> Snapshot(const Graph& g) {
+  std::vector<std::vector<NavState>> x(g.NumBodies());
+  for (int b = 0; b < g.NumBodies(); ++b)
+    for (const auto& s : g.States(b)) x[b].push_back(g.Get(s.ref));
+  return x;
+}
+void Restore(Graph& g, const std::vector<std::vector<NavState>>& x) {
+  for (int b = 0; b < g.NumBodies(); ++b)
+    for (const auto& s : g.States(b)) g.Set(s.ref, x[b][s.ref.index]);
+}
+}  // namespace
+
+void BatchEstimator::ChooseStart(EstimatorHost& host) {
+  Graph& g = host.graph();
+  RunReport& rep = host.report();
+  SolutionHealth& health = host.health();
+  auto solve = [&](const char* which) {
+    SolveReport r = smoother_.Solve(g);
+    rep.solves.push_back(r);
+    health.CheckSolve(std::string("solve from the ") + which + " start", r);
+    return r;
+  };
+  const SolveReport a = solve("fixed-lag");
+  const auto from_pass = Snapshot(g);
+  host.InitialiseFromFirstStates();
+  host.RefreshPredictors();
+  const SolveReport b = solve("dead-reckoned");
+  const bool a_ok = a.usable && std::isfinite(a.final_cost);
+  const bool b_ok = b.usable && std::isfinite(b.final_cost);
+  rep.start_cost_fixed_lag = a_ok ? a.final_cost : -1;
+  rep.start_cost_predict = b_ok ? b.final_cost : -1;
+  if (b_ok && (!a_ok || b.final_cost < a.final_cost)) {
+    rep.start = "predict";
+  } else {
+    Restore(g, from_pass);
+    host.RefreshPredictors();
+    rep.start = "fixed_lag";
+  }
 }
 
 void BatchEstimator::Solve(EstimatorHost& host) {

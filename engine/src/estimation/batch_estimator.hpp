@@ -3,7 +3,9 @@
 // newest states corrected, so each new state is predicted from a good
 // estimate and the final solve starts from each state as it left the pass's
 // window. The final solve applies the chi-square gate until the factor set is
-// stable, and lets motion models re-linearise (relinearize_rounds).
+// stable, and lets motion models re-linearise (relinearize_rounds). With
+// initialization.compare_predict it first solves from both the pass's and the
+// dead-reckoned start and goes on from the lower-cost solution.
 #pragma once
 
 #include <limits>
@@ -24,6 +26,9 @@ class BatchEstimator final : public Estimator {
 
  private:
   void Solve(EstimatorHost& host);
+  /// Solves from the pass's estimate and from the dead-reckoned start; leaves
+  /// the graph at the solution with the lower final cost.
+  void ChooseStart(EstimatorHost& host);
 
   const Pipeline& pipeline_;
   std::unique_ptr<FixedLagSmoother> pass_;  ///< the initialisation pass (nullptr: predict)

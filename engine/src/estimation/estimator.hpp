@@ -32,6 +32,10 @@ class EstimatorHost {
   /// body from truth or values, with its first-state prior; later ones
   /// predicted by the motion model or from truth).
   virtual void InitialiseNewStates() = 0;
+  /// Each body's first state back at its initial value, and every later state
+  /// set again from it (predicted by the motion model, or from truth with
+  /// guess: truth): the dead-reckoned start.
+  virtual void InitialiseFromFirstStates() = 0;
   /// Motion models re-linearise at the current estimate; true when any did.
   virtual bool Relinearize() = 0;
   /// Exact-time predictors re-linearised at the current estimate.

@@ -41,6 +41,8 @@ struct RunReport {
   std::string estimator;  ///< "batch" or "fixed_lag"
   std::vector<SolveReport> solves;  ///< the final (batch) solves
   int initialisation_updates = 0;   ///< batch: fixed-lag updates of the initialisation pass
+  std::string start;                ///< batch: the start its final solves went on from ("fixed_lag", "predict")
+  double start_cost_fixed_lag = -1, start_cost_predict = -1;  ///< batch: final cost of the first solve from each start
   double initialisation_seconds = 0;
   std::vector<double> update_seconds;  ///< fixed-lag: latency of each update
   long marginalized_states = 0;

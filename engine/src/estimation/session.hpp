@@ -53,6 +53,7 @@ class Session final : public FactorContext, public EstimatorHost {
   // EstimatorHost
   Graph& graph() override { return graph_; }
   void InitialiseNewStates() override;
+  void InitialiseFromFirstStates() override;
   bool Relinearize() override;
   void RefreshPredictors() override;
   InstanceStats& stats(int instance) override { return stats_.at(instance); }

@@ -1,5 +1,6 @@
 // Session: initial values of new states (docs/pipeline.md 15.3) and the
 // first-state priors (15.5).
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -78,6 +79,16 @@ void Session::InitialiseNewStates() {
     }
     done = states.size();
   }
+}
+
+void Session::InitialiseFromFirstStates() {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    std::size_t& done = initialised_[b];
+    done = std::min<std::size_t>(done, 1);
+    const auto& states = graph_.States(static_cast<int>(b));
+    if (done == 1 && !states.empty()) graph_.Set(states[0].ref, bodies_[b].initial_value);
+  }
+  InitialiseNewStates();
 }
 
 void Session::AddFirstStatePrior(int b) {

@@ -275,6 +275,9 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
                        {"initial_cost", rep.solves.empty() ? 0.0 : rep.solves.front().initial_cost},
                        {"final_cost", rep.solves.empty() ? 0.0 : rep.solves.back().final_cost},
                        {"initialisation_updates", rep.initialisation_updates},
+                       {"start", rep.start},
+                       {"start_costs", {{"fixed_lag", rep.start_cost_fixed_lag >= 0 ? json(rep.start_cost_fixed_lag) : json(nullptr)},
+                                        {"predict", rep.start_cost_predict >= 0 ? json(rep.start_cost_predict) : json(nullptr)}}},
                        {"initialisation_seconds", rep.initialisation_seconds}};
   json je;
   je["type"] = rep.estimator;

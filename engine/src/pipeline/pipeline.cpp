@@ -53,6 +53,9 @@ ParamSchema InitializationSchema() {
   s.Double("window_s", "s", "the pass's window").Default(10.0).Min(0, false).Max(3600);
   s.Double("every_s", "s", "data time between two updates of the pass; 0: at every new state").Default(1.0).Min(0).Max(3600);
   s.Int("max_iterations", "", "iterations of each update of the pass").Default(10).Min(1).Max(1000);
+  s.Bool("compare_predict", "mode fixed_lag: also solve from the dead-reckoned start and go on from the start whose "
+         "solve ends at the lower cost (each start fails on some data: the pass through long gaps between fixes, "
+         "dead reckoning through long sensor gaps); costs one more solve").Default(false);
   return s;
 }
 
