@@ -66,7 +66,8 @@ void ImuFactor::Compute(const NavState& x_i, const NavState& x_j, Vector9d* r, J
   const Matrix3d R_i = x_i.R_WB();
   const Matrix3d R_j = x_j.R_WB();
   const Vector3d dbg = x_i.bg - pim.bg_bar();
-  const Vector3d phi_c = pim.J_R_bg() * dbg;
+  const Matrix3d J_R_bg = pim.J_R_bg();
+  const Vector3d phi_c = J_R_bg * dbg;
   const Matrix3d Rc = pim.dR() * so3::Exp(phi_c);
   const Matrix3d E = Rc.transpose() * R_i.transpose() * R_j;
   const Vector3d r_R = so3::Log(Eigen::Quaterniond(E));
@@ -87,7 +88,7 @@ void ImuFactor::Compute(const NavState& x_i, const NavState& x_j, Vector9d* r, J
     // R_i Exp(d): E -> E Exp(-R_j^T R_i d).
     J.block<3, 3>(0, kPhi) = -Jinv * R_j.transpose() * R_i;
     // bg_i + d: Rc -> Rc Exp(Jr(phi_c) J_R_bg d), E -> E Exp(-E^T Jr(phi_c) J_R_bg d).
-    J.block<3, 3>(0, kBg) = -Jinv * E.transpose() * so3::RightJacobian(phi_c) * pim.J_R_bg();
+    J.block<3, 3>(0, kBg) = -Jinv * E.transpose() * so3::RightJacobian(phi_c) * J_R_bg;
     // (R_i Exp(d))^T w = R_i^T w + [R_i^T w]x d.
     J.block<3, 3>(3, kPhi) = Skew(w_v);
     J.block<3, 3>(3, kV) = -RiT;

@@ -8,13 +8,60 @@
 #include "kestrel/so3.hpp"
 
 namespace kestrel::imu {
-namespace {
-
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-using so3::Skew;
+
+namespace {
 
 bool PositiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
+
+
+// (sin t)/t, (1 - cos t)/t^2 and (t - sin t)/t^3 of t = |phi|, from one sincos;
+// series below 1e-2 rad where the closed forms cancel (the series' first
+// neglected terms are below 1e-16 there).
+struct RodriguesCoefficients {
+  double a, b, c;
+  explicit RodriguesCoefficients(double t2) {
+    if (t2 < 1e-4) {
+      // Multiplications by the reciprocals (divisions cost ten times as much).
+      a = 1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * (1.0 / 20.0));
+      b = 0.5 - t2 * (1.0 / 24.0) * (1.0 - t2 * (1.0 / 30.0));
+      c = 1.0 / 6.0 - t2 * (1.0 / 120.0) * (1.0 - t2 * (1.0 / 42.0));
+    } else {
+      const double t = std::sqrt(t2);
+      const double s = std::sin(t), co = std::cos(t);
+      a = s / t;
+      b = (1.0 - co) / t2;
+      c = (t - s) / (t2 * t);
+    }
+  }
+};
+
+// [s]x B (18 multiplications instead of 27).
+inline Matrix3d SkewTimes(const Vector3d& s, const Matrix3d& B) {
+  Matrix3d out;
+  out.row(0) = s.y() * B.row(2) - s.z() * B.row(1);
+  out.row(1) = s.z() * B.row(0) - s.x() * B.row(2);
+  out.row(2) = s.x() * B.row(1) - s.y() * B.row(0);
+  return out;
+}
+
+// B [s]x.
+inline Matrix3d TimesSkew(const Matrix3d& B, const Vector3d& s) {
+  Matrix3d out;
+  out.col(0) = s.z() * B.col(1) - s.y() * B.col(2);
+  out.col(1) = s.x() * B.col(2) - s.z() * B.col(0);
+  out.col(2) = s.y() * B.col(0) - s.x() * B.col(1);
+  return out;
+}
+
+// Averages the off-diagonal pairs: exactly symmetric.
+inline void Symmetrize(Matrix3d* B) {
+  Matrix3d& m = *B;
+  m(0, 1) = m(1, 0) = 0.5 * (m(0, 1) + m(1, 0));
+  m(0, 2) = m(2, 0) = 0.5 * (m(0, 2) + m(2, 0));
+  m(1, 2) = m(2, 1) = 0.5 * (m(1, 2) + m(2, 1));
+}
 
 }  // namespace
 
@@ -45,60 +92,86 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
                  __FILE__, __LINE__, dt);
     std::abort();
   }
+  // The update of docs/math.md, carried in the "start frame" form described in
+  // preintegration.hpp: the rotation error and J_R_bg are kept premultiplied by
+  // dR (theta = dR dphi), which makes the rotation rows of the transition the
+  // identity and every other rotation-dependent block a cross product with
+  // s = dR a. Covariance() and J_R_bg() map back to docs/math.md's right form.
   const Vector3d a = a_m - ba_bar_;
-  const Vector3d w = w_m - bg_bar_;
-  const Vector3d phi = w * dt;
-  const Matrix3d dR = so3::Exp(phi);
-  const Matrix3d Jr = so3::RightJacobian(phi);
-  const Matrix3d a_x = Skew(a);
+  const Vector3d phi = (w_m - bg_bar_) * dt;
+  const RodriguesCoefficients k(phi.squaredNorm());
+  // Exp(phi) = I + a S + b S^2 and Jl(phi) = Exp(phi) Jr(phi) = I + b S + c S^2,
+  // S = [phi]x; premultiplied by dR through P1 = dR S, P2 = dR S^2.
+  const Matrix3d P1 = TimesSkew(dR_, phi);
+  const Matrix3d P2 = TimesSkew(P1, phi);
+  const Matrix3d dR_next = dR_ + k.a * P1 + k.b * P2;
+  const Matrix3d G = dR_ + k.b * P1 + k.c * P2;  // dR Jl(phi) = dR_next Jr(phi)
+  const Vector3d s = dR_ * a;
   const double dt2 = dt * dt;
 
-  // ---- Covariance, with the values before this sample (docs/math.md) ----
-  //   A = [ dR^T 0 0 ; Mv I 0 ; Mp I*dt I ],  Mv = -dRij[a]x dt,  Mp = 0.5*dt*Mv.
-  // Sigma' = A Sigma A^T + B_g Qg B_g^T + C_a Qa C_a^T, evaluated blockwise
-  // (A is sparse; the dense product costs three times as much).
+  // ---- Covariance of (theta, dv, dp), with the values before this sample ----
+  // A = [ I 0 0 ; M I 0 ; 0.5 dt M, dt I, I ],  M = -dt [s]x  (= -dR [a]x dR^T dt),
+  // Sigma' = A Sigma A^T + qg dt G G^T (theta rows) + the accelerometer terms.
   {
-    const Matrix3d Ar = dR.transpose();
-    const Matrix3d Mv = -dR_ * a_x * dt;
-    const Matrix3d Mp = 0.5 * dt * Mv;
-    const Matrix9d& S = covariance_;
-    Matrix9d T;  // A * Sigma
-    T.topRows<3>() = Ar * S.topRows<3>();
-    T.middleRows<3>(3) = Mv * S.topRows<3>() + S.middleRows<3>(3);
-    T.bottomRows<3>() = Mp * S.topRows<3>() + dt * S.middleRows<3>(3) + S.bottomRows<3>();
-    Matrix9d N;  // T * A^T
-    N.leftCols<3>() = T.leftCols<3>() * Ar.transpose();
-    N.middleCols<3>(3) = T.leftCols<3>() * Mv.transpose() + T.middleCols<3>(3);
-    N.rightCols<3>() =
-        T.leftCols<3>() * Mp.transpose() + dt * T.middleCols<3>(3) + T.rightCols<3>();
-    // B_g = [Jr dt; 0; 0], Qg = sigma_g^2/dt I  ->  sigma_g^2 dt Jr Jr^T.
+    const Vector3d m = -dt * s;  // M B = SkewTimes(m, B)
+    const Matrix3d W = SkewTimes(m, C_RR_).transpose();  // S_RR M^T (S_RR symmetric)
+    const Matrix3d MW = SkewTimes(m, W);                  // M S_RR M^T
+    const Matrix3d Z = SkewTimes(m, C_RV_);               // M S_RV
+    const Matrix3d MS_RP = SkewTimes(m, C_RP_);
+    const Matrix3d X = W + C_RV_;
+    const Matrix3d Y = (0.5 * dt) * W + dt * C_RV_ + C_RP_;
+    const Matrix3d MY = SkewTimes(m, Y);
     const double qg = noise_.gyro_noise_density * noise_.gyro_noise_density;
-    N.topLeftCorner<3, 3>() += (qg * dt) * Jr * Jr.transpose();
-    // C_a = [0; dRij dt; 0.5 dRij dt^2], Qa = sigma_a^2/dt I; dRij dRij^T = I.
     const double qa = noise_.accel_noise_density * noise_.accel_noise_density;
-    N.block<3, 3>(3, 3).diagonal().array() += qa * dt;
-    N.block<3, 3>(3, 6).diagonal().array() += 0.5 * qa * dt2;
-    N.block<3, 3>(6, 3).diagonal().array() += 0.5 * qa * dt2;
-    N.block<3, 3>(6, 6).diagonal().array() += 0.25 * qa * dt2 * dt;
-    covariance_ = 0.5 * (N + N.transpose());  // keep it exactly symmetric
+    // Right-hand sides read the old blocks: P before V before R.
+    C_PP_ += (0.5 * dt) * (MY.transpose() + MS_RP) + (0.5 * dt2) * Z + dt2 * C_VV_ +
+             dt * (C_VP_ + C_VP_.transpose());
+    C_PP_.diagonal().array() += 0.25 * qa * dt2 * dt;
+    C_VP_ += (0.5 * dt) * (MW + Z.transpose()) + dt * (Z + C_VV_) + MS_RP;
+    C_VP_.diagonal().array() += 0.5 * qa * dt2;
+    C_VV_ += MW + Z + Z.transpose();
+    C_VV_.diagonal().array() += qa * dt;
+    C_RR_.noalias() += (qg * dt) * G * G.transpose();
+    C_RV_ = X;
+    C_RP_ = Y;
+    // The diagonal blocks drift from symmetry by rounding only (1e-16 relative
+    // per sample); Covariance() returns them exactly symmetric.
   }
 
   // ---- Deltas and bias Jacobians, in docs/math.md's order ----
-  const Vector3d dRa = dR_ * a;
-  const Matrix3d dRax_JRbg = dR_ * a_x * J_R_bg_;
-  dP_ += dV_ * dt + 0.5 * dRa * dt2;
-  dV_ += dRa * dt;
-  J_p_ba_ += J_v_ba_ * dt - 0.5 * dR_ * dt2;
-  J_p_bg_ += J_v_bg_ * dt - 0.5 * dRax_JRbg * dt2;
-  J_v_ba_ += -dR_ * dt;
-  J_v_bg_ += -dRax_JRbg * dt;
-  J_R_bg_ = dR.transpose() * J_R_bg_ - Jr * dt;
-  dR_ = dR_ * dR;
+  // dR [a]x J_R_bg = [s]x (dR J_R_bg) = [s]x J_theta_bg.
+  const Matrix3d sx_J = SkewTimes(s, J_theta_bg_);
+  dP_ += dV_ * dt + (0.5 * dt2) * s;
+  dV_ += dt * s;
+  J_p_ba_ += J_v_ba_ * dt - (0.5 * dt2) * dR_;
+  J_p_bg_ += J_v_bg_ * dt - (0.5 * dt2) * sx_J;
+  J_v_ba_ -= dt * dR_;
+  J_v_bg_ -= dt * sx_J;
+  // J_R_bg' = Exp(phi)^T J_R_bg - Jr(phi) dt, premultiplied by dR' = dR Exp(phi).
+  J_theta_bg_ -= dt * G;
+  dR_ = dR_next;
   dt_total_ += dt;
 }
 
+Matrix3d Preintegration::J_R_bg() const { return dR_.transpose() * J_theta_bg_; }
+
+Matrix9d Preintegration::Covariance() const {
+  // Sigma_right = T Sigma T^T with T = diag(dR^T, I, I) (dphi = dR^T theta).
+  const Matrix3d Rt = dR_.transpose();
+  Matrix3d RR = Rt * C_RR_ * dR_, VV = C_VV_, PP = C_PP_;
+  Symmetrize(&RR);
+  Symmetrize(&VV);
+  Symmetrize(&PP);
+  const Matrix3d RV = Rt * C_RV_, RP = Rt * C_RP_;
+  Matrix9d out;
+  out << RR, RV, RP,                         //
+      RV.transpose(), VV, C_VP_,             //
+      RP.transpose(), C_VP_.transpose(), PP;
+  return out;
+}
+
 Matrix3d Preintegration::CorrectedDeltaR(const Vector3d& bg) const {
-  return dR_ * so3::Exp(J_R_bg_ * (bg - bg_bar_));
+  return dR_ * so3::Exp(J_R_bg() * (bg - bg_bar_));
 }
 
 Vector3d Preintegration::CorrectedDeltaV(const Vector3d& ba, const Vector3d& bg) const {
@@ -114,7 +187,8 @@ bool Preintegration::Predict(const NavState& x_i, NavState* x_j, double* J_j_i) 
   const Matrix3d R_i = x_i.R_WB();
   const Vector3d& g = noise_.gravity_W;
   const Vector3d dbg = x_i.bg - bg_bar_;
-  const Vector3d phi_c = J_R_bg_ * dbg;
+  const Matrix3d J_R_bg = this->J_R_bg();
+  const Vector3d phi_c = J_R_bg * dbg;
   const Matrix3d Rc = dR_ * so3::Exp(phi_c);
   const Vector3d u_v = CorrectedDeltaV(x_i.ba, x_i.bg);
   const Vector3d u_p = CorrectedDeltaP(x_i.ba, x_i.bg);
@@ -136,14 +210,14 @@ bool Preintegration::Predict(const NavState& x_i, NavState* x_j, double* J_j_i) 
     // R_j = R_i Rc: R_i Exp(d) Rc = R_i Rc Exp(Rc^T d); bias: Exp(phi_c + J d) ~
     // Exp(phi_c) Exp(Jr(phi_c) J d).
     J.block<3, 3>(kPhi, kPhi) = Rc.transpose();
-    J.block<3, 3>(kPhi, kBg) = so3::RightJacobian(phi_c) * J_R_bg_;
+    J.block<3, 3>(kPhi, kBg) = so3::RightJacobian(phi_c) * J_R_bg;
     // R_i Exp(d) u ~ R_i u - R_i [u]x d.
-    J.block<3, 3>(kP, kPhi) = -R_i * Skew(u_p);
+    J.block<3, 3>(kP, kPhi) = -R_i * so3::Skew(u_p);
     J.block<3, 3>(kP, kP).setIdentity();
     J.block<3, 3>(kP, kV) = Matrix3d::Identity() * dt;
     J.block<3, 3>(kP, kBa) = R_i * J_p_ba_;
     J.block<3, 3>(kP, kBg) = R_i * J_p_bg_;
-    J.block<3, 3>(kV, kPhi) = -R_i * Skew(u_v);
+    J.block<3, 3>(kV, kPhi) = -R_i * so3::Skew(u_v);
     J.block<3, 3>(kV, kV).setIdentity();
     J.block<3, 3>(kV, kBa) = R_i * J_v_ba_;
     J.block<3, 3>(kV, kBg) = R_i * J_v_bg_;

@@ -83,13 +83,15 @@ class Preintegration {
   const Eigen::Matrix3d& dR() const { return dR_; }
   const Eigen::Vector3d& dV() const { return dV_; }
   const Eigen::Vector3d& dP() const { return dP_; }
-  const Eigen::Matrix3d& J_R_bg() const { return J_R_bg_; }
+  /// d dphi/d bg (computed: stored premultiplied by dR, see below).
+  Eigen::Matrix3d J_R_bg() const;
   const Eigen::Matrix3d& J_v_ba() const { return J_v_ba_; }
   const Eigen::Matrix3d& J_v_bg() const { return J_v_bg_; }
   const Eigen::Matrix3d& J_p_ba() const { return J_p_ba_; }
   const Eigen::Matrix3d& J_p_bg() const { return J_p_bg_; }
-  /// Covariance of (dphi, dv, dp); zero before the first sample.
-  const Matrix9d& Covariance() const { return covariance_; }
+  /// Covariance of (dphi, dv, dp); zero before the first sample. Computed from
+  /// the stored start-frame covariance (a few 3x3 products): call it once.
+  Matrix9d Covariance() const;
   /// Sum of the integrated dt, s.
   double dt_total() const { return dt_total_; }
   const Eigen::Vector3d& ba_bar() const { return ba_bar_; }
@@ -121,12 +123,21 @@ class Preintegration {
   Eigen::Matrix3d dR_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d dV_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d dP_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d J_R_bg_ = Eigen::Matrix3d::Zero();
+  // Stored in the "start frame": the rotation error theta = dR * dphi (a left
+  // perturbation, dR_noisy = Exp(theta) * dR) instead of docs/math.md's right
+  // perturbation dphi. The two are the same quantity in other coordinates, and
+  // in these the transition's rotation rows are the identity and its other
+  // rotation blocks cross products, which is what makes Integrate cheap
+  // (docs/performance.md, section 1). J_theta_bg = dR * J_R_bg; C_** are
+  // the covariance of (theta, dv, dp), kept as its six distinct 3x3 blocks.
+  Eigen::Matrix3d J_theta_bg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d J_v_ba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d J_v_bg_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d J_p_ba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d J_p_bg_ = Eigen::Matrix3d::Zero();
-  Matrix9d covariance_ = Matrix9d::Zero();
+  Eigen::Matrix3d C_RR_ = Eigen::Matrix3d::Zero(), C_RV_ = Eigen::Matrix3d::Zero(),
+                  C_RP_ = Eigen::Matrix3d::Zero(), C_VV_ = Eigen::Matrix3d::Zero(),
+                  C_VP_ = Eigen::Matrix3d::Zero(), C_PP_ = Eigen::Matrix3d::Zero();
   double dt_total_ = 0.0;
 };
 
