@@ -208,6 +208,63 @@ TEST(StateCost, InterpolatedSlotBetweenTwoStates) {
   CheckCostJacobians(cost2, blocks);
 }
 
+// EvaluateTangent (graph/tangent_cost.hpp): the same residual as Evaluate, and
+// rows x 3 Jacobians that match central differences in each block's tangent
+// (q [+] d = q Exp(d)) directly; a block whose Jacobian is not asked for is
+// left untouched.
+void CheckTangentJacobians(StateCost& cost, std::vector<StateBlocks>& blocks) {
+  const int rows = cost.num_residuals();
+  std::vector<double*> params;
+  for (auto& b : blocks)
+    for (int k = 0; k < 5; ++k) params.push_back(b.Block(k));
+  std::vector<RowMat> J(params.size());
+  std::vector<double*> Jp(params.size());
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    J[k].setConstant(rows, 3, 7.0);
+    Jp[k] = k == 2 ? nullptr : J[k].data();  // the first state's velocity: not wanted
+  }
+  Eigen::VectorXd r_tangent(rows), r_ambient(rows);
+  ASSERT_TRUE(cost.EvaluateTangent(params.data(), r_tangent.data(), Jp.data()));
+  ASSERT_TRUE(cost.Evaluate(params.data(), r_ambient.data(), nullptr));
+  EXPECT_EQ((r_tangent - r_ambient).norm(), 0.0);
+  EXPECT_TRUE((J[2].array() == 7.0).all());
+  const double h = 1e-6;
+  for (std::size_t s = 0; s < blocks.size(); ++s) {
+    const NavState x0 = blocks[s].Get();
+    for (int i = 0; i < 15; ++i) {
+      const int block = i / 3, col = i % 3;
+      if (5 * s + block == 2) continue;
+      NavState::Tangent d = NavState::Tangent::Zero();
+      d[i] = h;
+      Eigen::VectorXd rp(rows), rm(rows);
+      blocks[s].Set(x0.Plus(d));
+      cost.Evaluate(params.data(), rp.data(), nullptr);
+      blocks[s].Set(x0.Plus(-d));
+      cost.Evaluate(params.data(), rm.data(), nullptr);
+      blocks[s].Set(x0);
+      const Eigen::VectorXd num = (rp - rm) / (2 * h);
+      const Eigen::VectorXd ana = J[5 * s + block].col(col);
+      EXPECT_LT((num - ana).norm(), 1e-6 * std::max(1.0, num.norm())) << "base " << s << " tangent " << i;
+    }
+  }
+}
+
+TEST(StateCost, TangentJacobiansMatchNumericThroughPredictorAndInterpolation) {
+  auto residual = std::make_shared<TwoStateResidual>();
+  std::vector<StateCost::Slot> slots(2);
+  slots[0].predictor = std::make_shared<ConstantVelocityPredictor>();
+  StateCost predicted(residual, slots);
+  std::vector<StateBlocks> two(2);
+  for (int k = 0; k < 2; ++k) two[k].Set(testing::RandomState(30 + k));
+  CheckTangentJacobians(predicted, two);
+  slots[1].bases = 2;
+  slots[1].alpha = 0.3;
+  StateCost interpolated(residual, slots);
+  std::vector<StateBlocks> three(3);
+  for (int k = 0; k < 3; ++k) three[k].Set(testing::RandomState(40 + k));
+  CheckTangentJacobians(interpolated, three);
+}
+
 TEST(StatePrior, JacobianMatchesNumeric) {
   NavState x0 = testing::RandomState(7), x = testing::RandomState(8);
   NavState::Tangent sig;

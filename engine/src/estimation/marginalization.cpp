@@ -29,26 +29,47 @@ Eigen::MatrixXd PlusJacobian(const BlockInfo& b) {
 }  // namespace
 
 bool Linearize(const LinearTerm& term, const std::function<BlockInfo(double*)>& info, LinearizedTerm* out) {
+  thread_local std::vector<BlockInfo> infos;
+  infos.resize(term.blocks.size());
+  for (std::size_t k = 0; k < term.blocks.size(); ++k) infos[k] = info(term.blocks[k]);
+  return Linearize(term, infos.data(), out);
+}
+
+bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* out) {
   const int rows = term.cost->num_residuals();
   const auto& sizes = term.cost->parameter_block_sizes();
   const std::size_t n = term.blocks.size();
-  std::vector<RowMat> ambient(n);
-  std::vector<double*> jac(n, nullptr);
-  std::vector<BlockInfo> infos(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    infos[k] = info(term.blocks[k]);
-    if (infos[k].tangent == 0) continue;
-    ambient[k].setZero(rows, sizes[k]);
-    jac[k] = ambient[k].data();
-  }
-  out->r.setZero(rows);
-  if (!term.cost->Evaluate(term.blocks.data(), out->r.data(), jac.data())) return false;
-  if (!out->r.allFinite()) return false;
-  out->J.assign(n, Eigen::MatrixXd());
-  for (std::size_t k = 0; k < n; ++k) {
-    if (infos[k].tangent == 0) continue;
-    out->J[k] = ambient[k] * PlusJacobian(infos[k]);
-    if (!out->J[k].allFinite()) return false;
+  thread_local std::vector<double*> jac;
+  jac.assign(n, nullptr);
+  out->r.resize(rows);
+  out->J.resize(n);
+  const auto* tangent_cost = dynamic_cast<const TangentCost*>(term.cost);
+  if (tangent_cost) {
+    for (std::size_t k = 0; k < n; ++k) {
+      out->J[k].resize(rows, infos[k].tangent);
+      if (infos[k].tangent > 0) jac[k] = out->J[k].data();
+    }
+    if (!tangent_cost->EvaluateTangent(term.blocks.data(), out->r.data(), jac.data())) return false;
+    if (!out->r.allFinite()) return false;
+    for (std::size_t k = 0; k < n; ++k)
+      if (infos[k].tangent > 0 && !out->J[k].allFinite()) return false;
+  } else {
+    thread_local std::vector<RowMat> ambient;
+    if (ambient.size() < n) ambient.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (infos[k].tangent == 0) continue;
+      ambient[k].setZero(rows, sizes[k]);
+      jac[k] = ambient[k].data();
+    }
+    out->r.setZero();
+    if (!term.cost->Evaluate(term.blocks.data(), out->r.data(), jac.data())) return false;
+    if (!out->r.allFinite()) return false;
+    for (std::size_t k = 0; k < n; ++k) {
+      out->J[k].resize(rows, infos[k].tangent);
+      if (infos[k].tangent == 0) continue;
+      out->J[k] = ambient[k] * PlusJacobian(infos[k]);
+      if (!out->J[k].allFinite()) return false;
+    }
   }
   if (!term.loss) return true;
   // Ceres' corrector (the robustified Gauss-Newton model of rho(|r|^2) / 2).
@@ -96,9 +117,21 @@ std::vector<double*> MarginalPrior::BlockPointers() const {
 }
 
 bool MarginalPrior::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  return EvaluateImpl(parameters, residuals, jacobians, false);
+}
+
+bool MarginalPrior::EvaluateTangent(double const* const* parameters, double* residuals,
+                                    double** jacobians) const {
+  return EvaluateImpl(parameters, residuals, jacobians, true);
+}
+
+bool MarginalPrior::EvaluateImpl(double const* const* parameters, double* residuals, double** jacobians,
+                                 bool tangent) const {
   const int n = static_cast<int>(S_.cols());
-  Eigen::VectorXd dx(n);
-  std::vector<Eigen::Matrix3d> Jr_inv(blocks_.size());
+  thread_local Eigen::VectorXd dx;
+  thread_local std::vector<Eigen::Matrix3d> Jr_inv;
+  dx.resize(n);
+  Jr_inv.resize(blocks_.size());
   for (std::size_t k = 0; k < blocks_.size(); ++k) {
     const BlockInfo& b = blocks_[k];
     if (b.quaternion) {
@@ -113,16 +146,21 @@ bool MarginalPrior::Evaluate(double const* const* parameters, double* residuals,
     }
   }
   Eigen::Map<Eigen::VectorXd> r(residuals, num_residuals());
-  r = S_ * dx + r0_;
+  r.noalias() = S_ * dx;
+  r += r0_;
   if (!jacobians) return true;
   for (std::size_t k = 0; k < blocks_.size(); ++k) {
     if (!jacobians[k]) continue;
     const BlockInfo& b = blocks_[k];
-    Eigen::Map<RowMat> J(jacobians[k], num_residuals(), b.ambient);
     const auto cols = S_.middleCols(offsets_[k], b.tangent);
-    if (b.quaternion) {
+    if (b.quaternion && tangent) {
+      Eigen::Map<RowMat> J(jacobians[k], num_residuals(), 3);
+      J.noalias() = cols * Jr_inv[k];
+    } else if (b.quaternion) {
+      Eigen::Map<RowMat> J(jacobians[k], num_residuals(), b.ambient);
       J = (cols * Jr_inv[k]) * TangentLift(Quat(parameters[k]));
     } else {
+      Eigen::Map<RowMat> J(jacobians[k], num_residuals(), b.ambient);
       J = cols;
     }
   }

@@ -15,6 +15,8 @@
 #include <memory>
 #include <vector>
 
+#include "graph/tangent_cost.hpp"
+
 namespace kestrel {
 
 /// One parameter block as the linearisation sees it.
@@ -35,22 +37,32 @@ struct LinearTerm {
 /// A linearised term: r + sum_k J_k dx_k, with the loss folded in as Ceres
 /// does it (the "corrector": J^T J and J^T r are the robustified Gauss-Newton
 /// terms at the current residual).
+/// Reused between calls, a LinearizedTerm keeps its storage: linearising
+/// allocates nothing once it has held its largest term.
 struct LinearizedTerm {
+  using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::VectorXd r;
-  std::vector<Eigen::MatrixXd> J;  ///< per block of the term: rows x tangent (empty when constant)
+  std::vector<Jacobian> J;  ///< per block of the term: rows x tangent (empty when constant)
 };
 
-/// Evaluates `term` at the blocks' current values. false when the cost
-/// cannot be evaluated there.
+/// Evaluates `term` at the blocks' current values, `infos` holding the
+/// BlockInfo of each of its blocks. Costs that are TangentCosts
+/// (graph/tangent_cost.hpp) give their tangent Jacobians directly; others go
+/// through their ambient Jacobians and the blocks' PlusJacobian. false when the
+/// cost cannot be evaluated there.
+bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* out);
+/// The same, looking each block up with `info`.
 bool Linearize(const LinearTerm& term, const std::function<BlockInfo(double*)>& info, LinearizedTerm* out);
 
 /// r = S * (x [-] x_bar) + r0 on its blocks, where [-] is the tangent
 /// difference (Log(q_bar^-1 q) for quaternions). S and r0 are constant; the
 /// Jacobian is the exact derivative of this residual (x_bar never moves).
-class MarginalPrior final : public ceres::CostFunction {
+class MarginalPrior final : public ceres::CostFunction, public TangentCost {
  public:
   MarginalPrior(std::vector<BlockInfo> blocks, Eigen::MatrixXd S, Eigen::VectorXd r0);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateTangent(double const* const* parameters, double* residuals,
+                       double** jacobians) const override;
 
   const std::vector<BlockInfo>& blocks() const { return blocks_; }
   std::vector<double*> BlockPointers() const;
@@ -58,6 +70,9 @@ class MarginalPrior final : public ceres::CostFunction {
   const Eigen::VectorXd& r0() const { return r0_; }
 
  private:
+  bool EvaluateImpl(double const* const* parameters, double* residuals, double** jacobians,
+                    bool tangent) const;
+
   std::vector<BlockInfo> blocks_;
   std::vector<Eigen::VectorXd> x_bar_;
   std::vector<int> offsets_;  ///< first tangent column of each block

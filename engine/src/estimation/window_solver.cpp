@@ -13,7 +13,8 @@
 namespace kestrel {
 
 bool TermCost(const LinearTerm& term, double* cost) {
-  std::vector<double> r(term.cost->num_residuals());
+  thread_local std::vector<double> r;
+  r.resize(term.cost->num_residuals());
   if (!term.cost->Evaluate(term.blocks.data(), r.data(), nullptr)) return false;
   double s = 0;
   for (double v : r) s += v * v;
@@ -115,6 +116,7 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   std::unordered_map<long long, int> block_of;
   blocks_.clear();
   block_at_.clear();
+  value_at_.clear();
   auto block = [&](int ra, int cb) {
     const long long key = static_cast<long long>(ra) * static_cast<long long>(cols.size()) + cb;
     auto it = block_of.find(key);
@@ -129,8 +131,19 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   // Per term: the block ids of its (a, c) pairs, found once.
   std::vector<std::vector<int>> pair_ids(terms.size());
   std::vector<std::vector<int>> term_cols(terms.size());
+  std::vector<std::vector<BlockInfo>> term_infos(terms.size());  // Linearize's input, found once
   for (std::size_t t = 0; t < terms.size(); ++t) {
-    for (double* b : terms[t].blocks) term_cols[t].push_back(index.at(b));
+    for (double* b : terms[t].blocks) {
+      const int c = index.at(b);
+      term_cols[t].push_back(c);
+      if (c >= 0) {
+        term_infos[t].push_back(cols[c].info);
+      } else {
+        BlockInfo constant;
+        constant.data = b;
+        term_infos[t].push_back(constant);
+      }
+    }
     for (std::size_t a = 0; a < term_cols[t].size(); ++a)
       for (std::size_t c = 0; c < term_cols[t].size(); ++c) {
         const int ca = term_cols[t][a], cc = term_cols[t][c];
@@ -144,7 +157,7 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
       for (auto& b : blocks_) b.setZero();
       g.setZero();
       for (std::size_t t = 0; t < terms.size(); ++t) {
-        if (!Linearize(terms[t], info, &lt)) {
+        if (!Linearize(terms[t], term_infos[t].data(), &lt)) {
           rep.usable = false;
           rep.termination = "FAILURE";
           rep.message = "a residual or its Jacobian cannot be evaluated";
@@ -155,23 +168,47 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
         for (std::size_t a = 0; a < nb; ++a) {
           const int ca = term_cols[t][a];
           if (ca < 0 || lt.J[a].size() == 0) continue;
-          g.segment<3>(cols[ca].offset) += lt.J[a].transpose() * lt.r;
+          g.segment<3>(cols[ca].offset).noalias() += lt.J[a].transpose() * lt.r;
           for (std::size_t c = 0; c < nb; ++c) {
             const int id = pair_ids[t][a * nb + c];
             if (id < 0 || lt.J[c].size() == 0) continue;
-            blocks_[id].noalias() += lt.J[a].transpose() * lt.J[c];
+            // 3 x 3 results: the coefficient-based product, not a GEMM.
+            blocks_[id].noalias() += lt.J[a].transpose().lazyProduct(lt.J[c]);
           }
         }
       }
-      triplets_.clear();
-      for (std::size_t k = 0; k < blocks_.size(); ++k) {
-        const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            if (ro + i >= co + j) triplets_.emplace_back(ro + i, co + j, blocks_[k](i, j));
+      if (value_at_.empty()) {  // the pattern, once per solve; then values in place
+        triplets_.clear();
+        for (std::size_t k = 0; k < blocks_.size(); ++k) {
+          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              if (ro + i >= co + j) triplets_.emplace_back(ro + i, co + j, 0.0);
+        }
+        H.setFromTriplets(triplets_.begin(), triplets_.end());
+        H.makeCompressed();
+        for (std::size_t k = 0; k < blocks_.size(); ++k) {
+          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+              if (ro + i < co + j) continue;
+              const int col = co + j;
+              const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[col];
+              const int* end = H.innerIndexPtr() + H.outerIndexPtr()[col + 1];
+              value_at_.push_back(static_cast<int>(std::lower_bound(begin, end, ro + i) - H.innerIndexPtr()));
+            }
+        }
       }
-      H.setFromTriplets(triplets_.begin(), triplets_.end());
-      H.makeCompressed();
+      {
+        double* values = H.valuePtr();
+        std::size_t v = 0;
+        for (std::size_t k = 0; k < blocks_.size(); ++k) {
+          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              if (ro + i >= co + j) values[value_at_[v++]] = blocks_[k](i, j);
+        }
+      }
       diag = H.diagonal();
       A_ = H;  // same pattern: the damping only changes its diagonal
       if (g.lpNorm<Eigen::Infinity>() <= o.gradient_tolerance) {
@@ -249,6 +286,7 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   }
   rep.final_cost = cost;
   rep.seconds = elapsed();
+
   return rep;
 }
 

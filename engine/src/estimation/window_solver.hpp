@@ -39,6 +39,7 @@ class WindowSolver {
   std::vector<Eigen::Matrix3d> blocks_;         ///< lower-triangle 3x3 blocks of J^T J
   std::vector<std::pair<int, int>> block_at_;  ///< their (row, column) block indices
   std::vector<Eigen::Triplet<double>> triplets_;
+  std::vector<int> value_at_;  ///< per stored lower-triangle entry of blocks_: its index in H_'s values
   Eigen::SparseMatrix<double> H_, A_;  ///< J^T J (lower), and its damped copy
   /// Columns in the terms' order, which is time order in a window: banded, so
   /// no fill-reducing ordering is needed (AMD cost more than the factorisation).

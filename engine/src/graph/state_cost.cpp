@@ -1,6 +1,8 @@
 #include "graph/state_cost.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <vector>
 
 #include "graph/right_quaternion_manifold.hpp"
 #include "graph/state_blocks.hpp"
@@ -24,21 +26,67 @@ int StateCost::NumBases() const {
 
 bool StateCost::Evaluate(double const* const* parameters, double* residuals,
                          double** jacobians) const {
+  return EvaluateImpl(parameters, residuals, jacobians, false);
+}
+
+bool StateCost::EvaluateTangent(double const* const* parameters, double* residuals,
+                                double** jacobians) const {
+  return EvaluateImpl(parameters, residuals, jacobians, true);
+}
+
+namespace {
+
+// Per-thread workspace of EvaluateImpl (Ceres may evaluate on several threads):
+// grown to the largest factor seen, never shrunk, so that an evaluation
+// allocates nothing in steady state.
+struct Scratch {
+  std::vector<NavState> base, at;
+  std::vector<NavState::Jacobian> J_slot_base;  ///< d(slot state)/d(base state)
+  std::vector<char> identity;                   ///< J_slot_base is I (not stored)
+  std::vector<int> first_base;
+  std::vector<const NavState*> ptrs;
+  std::vector<double> J_tan;       ///< rows x D per slot, row-major
+  std::vector<double*> J_ptrs;
+  std::vector<double> J_product;   ///< rows x D
+};
+
+Scratch& ThreadScratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
+
+bool StateCost::EvaluateImpl(double const* const* parameters, double* residuals,
+                             double** jacobians, bool tangent) const {
   const int n = static_cast<int>(slots_.size());
   const int nb = NumBases();
   const int rows = residual_->Dimension();
   constexpr int D = NavState::kTangentDim;
   constexpr int B = StateBlocks::kNumBlocks;
-  std::vector<NavState> base(nb), at(n);
-  // d(slot state)/d(base state), per base state (identity when plain).
-  std::vector<NavState::Jacobian> J_slot_base(nb);
-  std::vector<int> first_base(n);
-  std::vector<const NavState*> ptrs(n);
+  Scratch& w = ThreadScratch();
+  if (static_cast<int>(w.base.size()) < nb) {
+    w.base.resize(nb);
+    w.J_slot_base.resize(nb);
+    w.identity.resize(nb);
+  }
+  if (static_cast<int>(w.at.size()) < n) {
+    w.at.resize(n);
+    w.first_base.resize(n);
+    w.ptrs.resize(n);
+    w.J_ptrs.resize(n);
+  }
+  NavState* base = w.base.data();
+  NavState* at = w.at.data();
+  NavState::Jacobian* J_slot_base = w.J_slot_base.data();
+  char* identity = w.identity.data();
+  int* first_base = w.first_base.data();
   const bool want = jacobians != nullptr;
   for (int b = 0; b < nb; ++b) base[b] = StateBlocks::FromBlocks(parameters + B * b);
   for (int k = 0, b = 0; k < n; b += slots_[k].bases, ++k) {
     first_base[k] = b;
     const Slot& slot = slots_[k];
+    identity[b] = 0;
     if (slot.bases == 2) {
       const double a = slot.alpha;
       const NavState& x0 = base[b];
@@ -49,6 +97,7 @@ bool StateCost::Evaluate(double const* const* parameters, double* residuals,
       at[k].ba = (1 - a) * x0.ba + a * x1.ba;
       at[k].bg = (1 - a) * x0.bg + a * x1.bg;
       if (want) {
+        identity[b + 1] = 0;
         J_slot_base[b].setIdentity();
         J_slot_base[b] *= 1 - a;
         J_slot_base[b + 1].setIdentity();
@@ -60,46 +109,49 @@ bool StateCost::Evaluate(double const* const* parameters, double* residuals,
       if (!slot.predictor->Predict(base[b], &at[k], want ? J_slot_base[b].data() : nullptr)) return false;
     } else {
       at[k] = base[b];
-      if (want) J_slot_base[b].setIdentity();
+      identity[b] = 1;
     }
-    ptrs[k] = &at[k];
+    w.ptrs[k] = &at[k];
   }
-  if (!want) return residual_->Evaluate(ptrs.data(), residuals, nullptr);
+  if (!want) return residual_->Evaluate(w.ptrs.data(), residuals, nullptr);
 
-  std::vector<RowMat> J_tan(n);
-  std::vector<double*> J_ptrs(n, nullptr);
+  auto base_wanted = [&](int b) {
+    for (int j = 0; j < B; ++j)
+      if (jacobians[B * b + j]) return true;
+    return false;
+  };
+  const std::size_t slot_size = static_cast<std::size_t>(rows) * D;
+  if (w.J_tan.size() < slot_size * n) w.J_tan.resize(slot_size * n);
+  if (w.J_product.size() < slot_size) w.J_product.resize(slot_size);
   for (int k = 0; k < n; ++k) {
     bool any = false;
-    for (int b = first_base[k]; b < first_base[k] + slots_[k].bases; ++b)
-      for (int j = 0; j < B; ++j) any = any || jacobians[B * b + j] != nullptr;
+    for (int b = first_base[k]; b < first_base[k] + slots_[k].bases; ++b) any = any || base_wanted(b);
+    w.J_ptrs[k] = nullptr;
     if (any) {
-      J_tan[k].setZero(rows, D);
-      J_ptrs[k] = J_tan[k].data();
+      w.J_ptrs[k] = w.J_tan.data() + slot_size * k;
+      std::fill(w.J_ptrs[k], w.J_ptrs[k] + slot_size, 0.0);
     }
   }
-  if (!residual_->Evaluate(ptrs.data(), residuals, J_ptrs.data())) return false;
+  if (!residual_->Evaluate(w.ptrs.data(), residuals, w.J_ptrs.data())) return false;
 
   for (int k = 0; k < n; ++k) {
     for (int b = first_base[k]; b < first_base[k] + slots_[k].bases; ++b) {
-      const bool any = [&] {
-        for (int j = 0; j < B; ++j)
-          if (jacobians[B * b + j]) return true;
-        return false;
-      }();
-      if (!any) continue;
-      if (!J_ptrs[k]) {  // the residual was not asked: zero
+      if (!base_wanted(b)) continue;
+      if (!w.J_ptrs[k]) {  // the residual was not asked: zero
         for (int j = 0; j < B; ++j)
           if (double* out = jacobians[B * b + j])
-            Eigen::Map<RowMat>(out, rows, StateBlocks::kAmbientSizes[j]).setZero();
+            Eigen::Map<RowMat>(out, rows, tangent ? 3 : StateBlocks::kAmbientSizes[j]).setZero();
         continue;
       }
-      const RowMat J = J_tan[k] * J_slot_base[b];
+      const Eigen::Map<const RowMat> J_k(w.J_ptrs[k], rows, D);
+      Eigen::Map<RowMat> J(identity[b] ? w.J_ptrs[k] : w.J_product.data(), rows, D);
+      if (!identity[b]) J.noalias() = J_k * J_slot_base[b];
       for (int j = 0; j < B; ++j) {
         double* out = jacobians[B * b + j];
         if (!out) continue;
-        if (j == 0) {
+        if (j == 0 && !tangent) {
           Eigen::Map<RowMat> Jq(out, rows, 4);
-          Jq = J.leftCols<3>() * TangentLift(base[b].q_WB);
+          Jq.noalias() = J.leftCols<3>() * TangentLift(base[b].q_WB);
         } else {
           Eigen::Map<RowMat> Jb(out, rows, 3);
           Jb = J.middleCols<3>(3 * j);

@@ -1,7 +1,9 @@
 // The single adapter between Kestrel factors and Ceres: evaluates a
 // StateResidual on graph states or on states predicted from them, applies the
 // chain rule through the prediction and maps tangent Jacobians onto the
-// parameter blocks (quaternion blocks through TangentLift).
+// parameter blocks (quaternion blocks through TangentLift), or, for the
+// engine's own linearisation, onto their tangent spaces (tangent_cost.hpp).
+// Evaluation allocates nothing once a thread has evaluated its largest factor.
 #pragma once
 
 #include <ceres/cost_function.h>
@@ -9,12 +11,13 @@
 #include <memory>
 #include <vector>
 
+#include "graph/tangent_cost.hpp"
 #include "kestrel/motion_model.hpp"
 #include "kestrel/state_residual.hpp"
 
 namespace kestrel {
 
-class StateCost final : public ceres::CostFunction {
+class StateCost final : public ceres::CostFunction, public TangentCost {
  public:
   /// One input state of the residual, made from one or two graph states
   /// (five parameter blocks each):
@@ -33,6 +36,10 @@ class StateCost final : public ceres::CostFunction {
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
+  /// The same with tangent Jacobians (rows x 3 per block, the quaternion's
+  /// right perturbation): no TangentLift.
+  bool EvaluateTangent(double const* const* parameters, double* residuals,
+                       double** jacobians) const override;
 
   const StateResidual& residual() const { return *residual_; }
   std::vector<Slot>& slots() { return slots_; }
@@ -40,6 +47,9 @@ class StateCost final : public ceres::CostFunction {
   int NumBases() const;
 
  private:
+  bool EvaluateImpl(double const* const* parameters, double* residuals, double** jacobians,
+                    bool tangent) const;
+
   std::shared_ptr<const StateResidual> residual_;
   std::vector<Slot> slots_;
 };
