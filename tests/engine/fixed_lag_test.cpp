@@ -124,6 +124,14 @@ TEST(MarginalPrior, JacobianMatchesNumericOnQuaternionAndVectorBlocks) {
   Eigen::Matrix<double, 6, 3, Eigen::RowMajor> Jp;
   double* jac[2] = {Jq.data(), Jp.data()};
   ASSERT_TRUE(prior.Evaluate(params, r.data(), jac));
+  // The tangent path (graph/tangent_cost.hpp) gives the same residual and the
+  // ambient Jacobian mapped to the tangent, without the lift.
+  Eigen::VectorXd r_tangent(6);
+  Eigen::Matrix<double, 6, 3, Eigen::RowMajor> Tq, Tp;
+  double* tjac[2] = {Tq.data(), Tp.data()};
+  ASSERT_TRUE(prior.EvaluateTangent(params, r_tangent.data(), tjac));
+  EXPECT_EQ((r_tangent - r).norm(), 0.0);
+  EXPECT_LT((Tp - Jp).norm(), 1e-14);
   RightQuaternionManifold manifold;
   Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus;
   manifold.PlusJacobian(qa, plus.data());
@@ -140,6 +148,7 @@ TEST(MarginalPrior, JacobianMatchesNumericOnQuaternionAndVectorBlocks) {
     prior.Evaluate(pp, rp.data(), nullptr);
     prior.Evaluate(pm, rm.data(), nullptr);
     EXPECT_LT(((rp - rm) / (2 * h) - Jq_tangent.col(k)).norm(), 1e-6) << "attitude column " << k;
+    EXPECT_LT(((rp - rm) / (2 * h) - Tq.col(k)).norm(), 1e-6) << "tangent attitude column " << k;
     double ppa[3] = {pa[0], pa[1], pa[2]}, pma[3] = {pa[0], pa[1], pa[2]};
     ppa[k] += h, pma[k] -= h;
     const double* p2[2] = {qa, ppa};
@@ -306,6 +315,38 @@ TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) 
   ASSERT_EQ(P_fl.rows(), 15);
   EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm()) << "fixed-lag\n" << P_fl.diagonal().transpose()
                                                             << "\nbatch\n" << P_batch.diagonal().transpose();
+}
+
+// A body without a motion model has its newest state held (FixedLagOptions::
+// hold_newest) and each new state starts as a copy of the one before (as the
+// Session initialises them). The held state must carry its predecessor's
+// solved value: before, every new state copied an unsolved copy, back to the
+// first state's value, and each update started 5 m (50 sigma) off.
+TEST(FixedLagSmoother, AHeldNewestStateCarriesItsPredecessorsSolvedValue) {
+  constexpr double kDt = 0.1;
+  Graph g;
+  g.AddBody("ugv", true);
+  FixedLagOptions o;
+  o.window_s = 1.0;
+  o.hold_newest = {true};
+  FixedLagSmoother smoother(TightSolver(), o);
+  auto truth = [](int i) { return Eigen::Vector3d(5.0 + 0.05 * i, -3.0, 0.2); };
+  for (int i = 0; i < 30; ++i) {
+    g.AddState(0, FromSeconds(i * kDt), i == 0 ? NavState() : g.Get({0, i - 1}));
+    GraphFactor gf;
+    gf.cost = std::make_unique<StateCost>(std::make_shared<PositionFix>(truth(i), 0.1),
+                                          std::vector<StateCost::Slot>(1));
+    gf.states.push_back({0, i});
+    g.AddFactor(std::move(gf));
+    const SolveReport r = smoother.Update(g, FromSeconds(i * kDt));
+    ASSERT_TRUE(r.usable) << r.message;
+    if (i < 3) continue;
+    // The only misfits at the start: the two states not yet solved lag the
+    // motion by one and two steps (0.05 m, 0.1 m: cost 0.125 + 0.5).
+    EXPECT_LT(r.initial_cost, 1.0) << "update " << i;
+    EXPECT_LT((g.Get({0, i - 1}).p_W - truth(i - 1)).norm(), 1e-6) << "update " << i;
+    EXPECT_EQ((g.Get({0, i}).p_W - g.Get({0, i - 1}).p_W).norm(), 0.0) << "update " << i;
+  }
 }
 
 }  // namespace

@@ -164,6 +164,19 @@ void FixedLagSmoother::HoldNewest(Graph& graph) {
     if (Held(b)) held_[b] = registered_[b] - 1;
 }
 
+void FixedLagSmoother::CarryHeldForward(Graph& graph) {
+  // A held state still has its initial value: a copy of its predecessor made
+  // before that one was solved. Left so, each new state would copy an unsolved
+  // copy, back to the body's first state: the study's UGV states started every
+  // update at the origin, 5 m away, and held there they pulled the UAV's newest
+  // estimate through the UWB ranges. Give it its predecessor's solved value.
+  for (int b = 0; b < graph.NumBodies(); ++b) {
+    const int h = held_[b];
+    if (h < 0 || h - 1 < first_live_[b]) continue;
+    graph.Set(StateRef{b, h}, graph.Get(StateRef{b, h - 1}));
+  }
+}
+
 BlockInfo FixedLagSmoother::SolveInfo(double* block) const {
   BlockInfo b = Info(block);
   auto it = owner_.find(block);
@@ -187,6 +200,7 @@ SolveReport FixedLagSmoother::Update(Graph& graph, Time newest, const LeaveFn& o
     again.initial_cost = r.initial_cost;
     r = again;
   }
+  if (r.usable) CarryHeldForward(graph);
   const auto t3 = Clock::now();
   if (options_.covariance) ComputeNewestCovariance(graph);
   const auto t4 = Clock::now();

@@ -91,6 +91,8 @@ class FixedLagSmoother {
   void RegisterState(Graph& graph, const StateRef& s);
   void HoldNewest(Graph& graph);
   bool Held(int body) const;
+  /// After a solve: each held newest state takes its predecessor's solved value.
+  void CarryHeldForward(Graph& graph);
   void AddNewFactors(Graph& graph);
   SolveReport SolveWindow(Graph& graph);
   /// As Info, with the held states constant.
