@@ -114,6 +114,7 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
   const bool b_ok = b.usable && std::isfinite(b.final_cost);
   rep.start_cost_fixed_lag = a_ok ? a.final_cost : -1;
   rep.start_cost_predict = b_ok ? b.final_cost : -1;
+  if (a_ok && b_ok) health.CheckStartDependence(a.final_cost, b.final_cost);
   if (b_ok && (!a_ok || b.final_cost < a.final_cost)) {
     rep.start = "predict";
   } else {

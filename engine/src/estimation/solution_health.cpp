@@ -1,6 +1,8 @@
 #include "estimation/solution_health.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "estimation/session.hpp"
@@ -159,6 +161,19 @@ void SolutionHealth::CheckInstances(const std::vector<InstanceStats>& instances)
       Add(HealthFinding::kWarning, "chi2_per_dof", s.name, os.str());
     }
   }
+}
+
+void SolutionHealth::CheckStartDependence(double cost_fixed_lag, double cost_predict) {
+  const double low = std::min(cost_fixed_lag, cost_predict);
+  const double apart = std::abs(cost_fixed_lag - cost_predict);
+  if (!(apart > 0.01 * low)) return;
+  char msg[400];
+  std::snprintf(msg, sizeof msg,
+                "the solution depends on where the solver starts: from the fixed-lag pass it ends at cost %.6g, "
+                "dead-reckoned at %.6g (%.1f %% apart); the lower is kept, and another start may end lower "
+                "still (on simulated data, compare with bodies.<name>.initial.guess: truth)",
+                cost_fixed_lag, cost_predict, 100.0 * apart / low);
+  Add(HealthFinding::kWarning, "start_dependence", "solver", msg);
 }
 
 void SolutionHealth::CheckCovariance(const std::string& error) {

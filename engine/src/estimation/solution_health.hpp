@@ -41,6 +41,9 @@ class SolutionHealth {
   void CheckNewest(const Graph& g);
   void CheckInstances(const std::vector<InstanceStats>& instances);
   void CheckCovariance(const std::string& error);
+  /// The batch's two starts (initialization.compare_predict): a warning when
+  /// their solves end more than 1 % apart in cost (more than one minimum in reach).
+  void CheckStartDependence(double cost_fixed_lag, double cost_predict);
   /// Budgeted solves: how many ended NO_CONVERGENCE; a warning past the limit.
   void Finish();
 

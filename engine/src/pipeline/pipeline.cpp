@@ -55,7 +55,7 @@ ParamSchema InitializationSchema() {
   s.Int("max_iterations", "", "iterations of each update of the pass").Default(10).Min(1).Max(1000);
   s.Bool("compare_predict", "mode fixed_lag: also solve from the dead-reckoned start and go on from the start whose "
          "solve ends at the lower cost (each start fails on some data: the pass through long gaps between fixes, "
-         "dead reckoning through long sensor gaps); costs one more solve").Default(false);
+         "dead reckoning through long sensor gaps); costs one more solve").Default(true);
   return s;
 }
 
