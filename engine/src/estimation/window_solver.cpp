@@ -111,6 +111,7 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   Eigen::SparseMatrix<double>& H = H_;
   H.resize(n, n);
   LinearizedTerm lt;
+  std::vector<char> nonzero;
   bool relinearize = true;
   // The block pattern of J^T J (lower triangle), fixed within a solve.
   std::unordered_map<long long, int> block_of;
@@ -165,13 +166,19 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
           return rep;
         }
         const std::size_t nb = term_cols[t].size();
+        // Blocks a residual does not depend on (a bias random walk's attitude
+        // columns, an IMU factor's second biases, ...) have zero Jacobians:
+        // no products for them.
+        nonzero.assign(nb, 0);
+        for (std::size_t a = 0; a < nb; ++a)
+          nonzero[a] = term_cols[t][a] >= 0 && lt.J[a].size() > 0 && !lt.J[a].isZero(0.0);
         for (std::size_t a = 0; a < nb; ++a) {
           const int ca = term_cols[t][a];
-          if (ca < 0 || lt.J[a].size() == 0) continue;
+          if (!nonzero[a]) continue;
           g.segment<3>(cols[ca].offset).noalias() += lt.J[a].transpose() * lt.r;
           for (std::size_t c = 0; c < nb; ++c) {
             const int id = pair_ids[t][a * nb + c];
-            if (id < 0 || lt.J[c].size() == 0) continue;
+            if (id < 0 || !nonzero[c]) continue;
             // 3 x 3 results: the coefficient-based product, not a GEMM.
             blocks_[id].noalias() += lt.J[a].transpose().lazyProduct(lt.J[c]);
           }
