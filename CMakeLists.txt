@@ -40,7 +40,7 @@ if(KESTREL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The SDK: find_package(Kestrel) gives kestrel::kestrel and kestrel_add_plugin().
+# The SDK: find_package(Kestrel) gives kestrel::kestrel, kestrel::testing and kestrel_add_plugin().
 include(CMakePackageConfigHelpers)
 set(KESTREL_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Kestrel)
 install(EXPORT KestrelTargets NAMESPACE kestrel:: DESTINATION ${KESTREL_CMAKE_INSTALL_DIR})

@@ -1,4 +1,6 @@
-# The engine library (libkestrel.so): everything that knows no sensor.
+# The engine library (libkestrel.so): everything that knows no sensor, and
+# nothing else (the test helpers are kestrel_testing, below; the study's motion is
+# beside its simulator, examples/uav_ugv).
 add_library(kestrel SHARED
   src/core/error.cpp
   src/core/flag_signal.cpp
@@ -35,9 +37,6 @@ add_library(kestrel SHARED
   src/io/atomic_file.cpp
   src/io/run_outputs.cpp
   src/util/find_program.cpp
-  src/testing/jacobian_check.cpp
-  src/testing/scenario.cpp
-  src/testing/hover_scenario.cpp
 )
 add_library(kestrel::kestrel ALIAS kestrel)
 # The bundled plugins are found at <exe>/../<libdir>/kestrel/plugins, in the
@@ -54,6 +53,21 @@ target_link_libraries(kestrel
   PUBLIC Eigen3::Eigen Boost::headers
   PRIVATE Ceres::ceres yaml-cpp Boost::filesystem nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 set_target_properties(kestrel PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  INSTALL_RPATH "$ORIGIN")
+
+# The test helpers shipped with the SDK (libkestrel_testing.so, kestrel::testing):
+# Jacobian checks and synthetic scenarios (include/kestrel/testing/), for the tests
+# of plugins in and out of tree. No test framework: they return results to assert on.
+add_library(kestrel_testing SHARED
+  src/testing/jacobian_check.cpp
+  src/testing/scenario.cpp
+)
+add_library(kestrel::testing ALIAS kestrel_testing)
+target_link_libraries(kestrel_testing PUBLIC kestrel)
+set_target_properties(kestrel_testing PROPERTIES
+  EXPORT_NAME testing
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
   INSTALL_RPATH "$ORIGIN")
@@ -86,7 +100,7 @@ target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSIO
 target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Boost::filesystem)
 
 set_target_properties(kestrel PROPERTIES EXPORT_NAME kestrel)
-install(TARGETS kestrel EXPORT KestrelTargets
+install(TARGETS kestrel kestrel_testing EXPORT KestrelTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS kestrel_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

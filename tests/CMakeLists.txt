@@ -42,7 +42,8 @@ kestrel_test(engine_tests
   engine/state_cost_test.cpp
   engine/fixed_lag_test.cpp
   engine/plugin_loading_test.cpp
-  engine/truth_metrics_test.cpp)
+  engine/truth_metrics_test.cpp
+  LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.
 set(PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)
@@ -57,6 +58,7 @@ kestrel_test(plugin_tests
   ${PLUGIN_DIR}/uwb_range/range_residual.cpp
   ${PLUGIN_DIR}/altimeter/altimeter_residual.cpp
   ${PLUGIN_DIR}/velocity/velocity_residual.cpp
+  LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})
 
 # The rosbag data source (optional: only when plugins/rosbag_source was built).
@@ -76,8 +78,9 @@ if(TARGET rosbag_source)
     KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}")
 endif()
 
-# The simulator's CSV and bag writers, read back through the csv and rosbag sources
-# (the bag half is skipped when the rosbag source is not built).
+# The simulator: the study's motion (HoverScenario, through kestrel_uav_ugv_sim_io),
+# its sensor models, and its CSV and bag writers read back through the csv and
+# rosbag sources (the bag half is skipped when the rosbag source is not built).
 set(SIM_WRITERS_LIBS kestrel_uav_ugv_sim_io)
 set(SIM_WRITERS_DEPENDS csv_source)
 if(TARGET rosbag_source)
@@ -85,6 +88,7 @@ if(TARGET rosbag_source)
   list(APPEND SIM_WRITERS_DEPENDS rosbag_source)
 endif()
 kestrel_test(sim_tests
+  sim/hover_scenario_test.cpp
   sim/sim_writers_test.cpp
   sim/simulator_test.cpp
   LIBS ${SIM_WRITERS_LIBS}
@@ -98,10 +102,10 @@ kestrel_test(imu_preintegration_tests
   imu_preintegration/imu_factor_test.cpp
   imu_preintegration/covariance_monte_carlo_test.cpp
   imu_preintegration/scenario_test.cpp
-  imu_preintegration/hover_scenario_test.cpp
   ${PLUGIN_DIR}/imu_preintegration/preintegration.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_factor.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_motion_model.cpp
+  LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})
 
 kestrel_test(e2e_tests

@@ -14,7 +14,8 @@ enable_testing()
 find_package(GTest REQUIRED)
 add_executable(level_hover_tests tests/level_residual_test.cpp level_residual.cpp)
 target_include_directories(level_hover_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(level_hover_tests PRIVATE kestrel::kestrel GTest::gtest_main)
+# kestrel::testing: CheckJacobians, RandomState (kestrel/testing/jacobian_check.hpp).
+target_link_libraries(level_hover_tests PRIVATE kestrel::kestrel kestrel::testing GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(level_hover_tests)
 

@@ -1,6 +1,13 @@
 # The synthetic UAV + UGV hover data set generator (used by the end-to-end tests
 # of the study's factors).
 
+# The study's motion (HoverScenario: the UGV's eight, the UAV's take-off, follow,
+# hovers and catch-ups, with analytic truth). Not in libkestrel: the engine knows
+# no particular motion. Linked by the simulator and by tests/sim.
+add_library(kestrel_uav_ugv_motion STATIC hover_scenario.cpp)
+target_include_directories(kestrel_uav_ugv_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kestrel_uav_ugv_motion PUBLIC kestrel kestrel::testing)
+
 # Its scenario schema, sensor models and output writers (CSV always; ROS bag when plugins/rosbag_source found
 # librosbag_storage, which sets KESTREL_HAVE_ROSBAG: plugins/ is added before
 # examples/ in the top CMakeLists.txt). Also linked by tests/sim.
@@ -8,7 +15,7 @@ add_library(kestrel_uav_ugv_sim_io STATIC sim_streams.cpp csv_writer.cpp bag_wri
   scenario_spec.cpp sensor_models.cpp)
 target_include_directories(kestrel_uav_ugv_sim_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # kestrel_internal: io/atomic_file.hpp (WriteFileAtomically, exported by libkestrel).
-target_link_libraries(kestrel_uav_ugv_sim_io PUBLIC kestrel PRIVATE kestrel_internal)
+target_link_libraries(kestrel_uav_ugv_sim_io PUBLIC kestrel kestrel_uav_ugv_motion PRIVATE kestrel_internal)
 if(KESTREL_HAVE_ROSBAG AND TARGET kestrel_rosbag_deps)
   target_compile_definitions(kestrel_uav_ugv_sim_io PRIVATE KESTREL_SIM_WITH_ROSBAG=1)
   target_link_libraries(kestrel_uav_ugv_sim_io PRIVATE kestrel_rosbag_deps)

@@ -9,8 +9,6 @@
 namespace kestrel::sim {
 namespace {
 
-using testing::HoverScenario;
-
 ParamSchema UgvSchema() {
   ParamSchema path;
   path.Double("a", "m", "half-length of the eight along x").Default(6.0).Min(0, false);
@@ -188,7 +186,7 @@ ScenarioSpec ToSpec(const Params& p) {
   m.ramp = hv.Double("ramp");
   m.jitter_scale = hv.Double("jitter_scale");
   try {
-    testing::HoverScenario check(m);
+    HoverScenario check(m);
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
     if (why.rfind("HoverScenario: ", 0) == 0) why = why.substr(15);

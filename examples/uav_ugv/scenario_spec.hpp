@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hover_scenario.hpp"
 #include "kestrel/params.hpp"
-#include "kestrel/testing/hover_scenario.hpp"
 
 namespace kestrel::sim {
 
@@ -35,7 +35,7 @@ struct LidarSpec {  ///< the UGV's LiDAR detecting the UAV
   double azimuth_fov = 360.0;                          ///< deg, centred on the UGV's heading
   double min_range = 1.0, max_range = 12.0;            ///< m
   double detection_probability = 0.8;
-  std::vector<testing::HoverScenario::Window> windows;  ///< visibility: windows
+  std::vector<HoverScenario::Window> windows;  ///< visibility: windows
 };
 
 struct UwbSpec {
@@ -63,7 +63,7 @@ struct ScenarioSpec {
   double start_time = 100.0;  ///< s, the data clock's stamp of t = 0
   double gravity = 9.81;
   double truth_rate_hz = 100;
-  testing::HoverScenario::Config motion;
+  HoverScenario::Config motion;
   ImuSpec imu;
   OdometrySpec odometry;
   LidarSpec lidar;

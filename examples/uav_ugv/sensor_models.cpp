@@ -13,8 +13,6 @@
 namespace kestrel::sim {
 namespace {
 
-using testing::HoverScenario;
-
 /// An independent random stream per sensor.
 struct Rng {
   Rng(unsigned seed, unsigned id) {

@@ -19,8 +19,6 @@
 namespace kestrel::sim {
 namespace {
 
-using testing::HoverScenario;
-
 ScenarioSpec Spec(std::vector<std::string> sets = {}) {
   return ToSpec(LoadParamsFile("", ScenarioSchema(), sets));
 }

@@ -1,5 +1,7 @@
-// A UAV following a ground robot (UGV) with hover segments, with exact analytic
-// truth, for end-to-end tests of the study's factors (docs/study.md).
+// The study's motion (docs/study.md): a UAV following a ground robot (UGV) with
+// hover segments, with exact analytic truth. kestrel-uav-ugv-sim samples its
+// sensors from it (docs/simulator.md section 2); tests of the study's factors use
+// it directly. Not part of the SDK: the engine knows no particular motion.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,7 +11,7 @@
 #include "kestrel/nav_state.hpp"
 #include "kestrel/testing/scenario.hpp"
 
-namespace kestrel::testing {
+namespace kestrel::sim {
 
 /// The study's setting, synthesised (times in seconds from the start, t >= 0):
 ///
@@ -34,8 +36,8 @@ namespace kestrel::testing {
 ///   present throughout): hover velocity is small (RMS ~0.04 m/s) but not zero.
 ///   v = g'(s) s' + j',  a = g''(s) s'^2 + g'(s) s'' + j''  (analytic).
 ///   Attitude: R_WB = Rz(yaw) Ry(pitch) Rx(roll) with smooth small roll and pitch
-///   (within +-0.1 rad) and a slowly varying yaw, from a SmoothScenario's angle
-///   axes (its position axes are unused); body rates are analytic.
+///   (within +-0.1 rad) and a slowly varying yaw, from a testing::SmoothScenario's
+///   angle axes (its position axes are unused); body rates are analytic.
 ///
 /// Optional phases (all off by default, which gives the setting above):
 ///
@@ -93,17 +95,17 @@ class HoverScenario {
     std::vector<Jitter> jitter_x = DefaultJitterX(), jitter_y = DefaultJitterY(),
                         jitter_z = DefaultJitterZ();  ///< world x, y, z
     double jitter_scale = 1.0;  ///< multiplies every jitter amplitude (0: no jitter)
-    /// Attitude: Euler angles as SmoothScenario axes (rad, f in Hz).
-    SmoothScenario::Axis roll = DefaultRoll(), pitch = DefaultPitch(), yaw = DefaultYaw();
+    /// Attitude: Euler angles as testing::SmoothScenario axes (rad, f in Hz).
+    testing::SmoothScenario::Axis roll = DefaultRoll(), pitch = DefaultPitch(), yaw = DefaultYaw();
   };
   /// 4 windows of 6-8 s in 150 s: [22,29], [58,64], [95,103], [128,135].
   static std::vector<Window> DefaultHoverWindows();
   static std::vector<Jitter> DefaultJitterX();
   static std::vector<Jitter> DefaultJitterY();
   static std::vector<Jitter> DefaultJitterZ();
-  static SmoothScenario::Axis DefaultRoll();   ///< +-0.1 rad
-  static SmoothScenario::Axis DefaultPitch();  ///< +-0.1 rad
-  static SmoothScenario::Axis DefaultYaw();    ///< 0.3 +- ~0.9 rad, slow
+  static testing::SmoothScenario::Axis DefaultRoll();   ///< +-0.1 rad
+  static testing::SmoothScenario::Axis DefaultPitch();  ///< +-0.1 rad
+  static testing::SmoothScenario::Axis DefaultYaw();    ///< 0.3 +- ~0.9 rad, slow
 
   HoverScenario();
   explicit HoverScenario(Config config);
@@ -150,7 +152,7 @@ class HoverScenario {
   Eigen::Vector3d UavAngles(double t, int derivative) const;
 
   Config config_;
-  SmoothScenario angles_;  ///< only its attitude is used
+  testing::SmoothScenario angles_;  ///< only its attitude is used
 };
 
-}  // namespace kestrel::testing
+}  // namespace kestrel::sim

@@ -1,4 +1,4 @@
-// A UAV following a UGV with hover segments (kestrel/testing/hover_scenario.hpp).
+// A UAV following a UGV with hover segments (hover_scenario.hpp).
 //
 // Time warp. With the quintic smoothstep S(x) = 6x^5 - 15x^4 + 10x^3 on [0, 1]
 // (S(0) = 0, S(1) = 1, S' and S'' zero at both ends, so the bump is C2),
@@ -17,7 +17,7 @@
 // whose derivative d_k S'(x) / T is the extra path speed).
 // The UGV's u(t) is the running integral of a rise (the rising half of a bump
 // that reaches 1 at ugv_start + ugv_start_ramp and stays there): u(t) = R(t) - R(0).
-#include "kestrel/testing/hover_scenario.hpp"
+#include "hover_scenario.hpp"
 
 #include <cmath>
 #include <limits>
@@ -27,7 +27,7 @@
 
 #include "kestrel/so3.hpp"
 
-namespace kestrel::testing {
+namespace kestrel::sim {
 namespace {
 
 double Smoothstep(double x, int derivative) {
@@ -136,14 +136,14 @@ std::vector<HoverScenario::Jitter> HoverScenario::DefaultJitterZ() {
   return {{0.006, 0.37, 1.9}, {0.003, 0.53, 0.4}};
 }
 
-// SmoothScenario::Axis{offset, a1, f1 (Hz), ph1, a2, f2 (Hz), ph2, rate}.
-SmoothScenario::Axis HoverScenario::DefaultRoll() {
+// testing::SmoothScenario::Axis{offset, a1, f1 (Hz), ph1, a2, f2 (Hz), ph2, rate}.
+testing::SmoothScenario::Axis HoverScenario::DefaultRoll() {
   return {0.0, 0.06, 0.13, 0.0, 0.03, 0.41, 0.4, 0.0};
 }
-SmoothScenario::Axis HoverScenario::DefaultPitch() {
+testing::SmoothScenario::Axis HoverScenario::DefaultPitch() {
   return {0.0, 0.05, 0.11, 1.0, 0.035, 0.37, 2.0, 0.0};
 }
-SmoothScenario::Axis HoverScenario::DefaultYaw() {
+testing::SmoothScenario::Axis HoverScenario::DefaultYaw() {
   return {0.3, 0.8, 0.011, 0.5, 0.1, 0.047, 0.0, 0.0};
 }
 
@@ -268,7 +268,7 @@ Eigen::Matrix3d HoverScenario::UavRotation(double t) const {
 }
 
 Eigen::Vector3d HoverScenario::UavBodyRate(double t) const {
-  return SmoothScenario::BodyRateFromEulerRates(UavAngles(t, 0), UavAngles(t, 1));
+  return testing::SmoothScenario::BodyRateFromEulerRates(UavAngles(t, 0), UavAngles(t, 1));
 }
 
 NavState HoverScenario::UavState(double t) const {
@@ -280,7 +280,7 @@ NavState HoverScenario::UavState(double t) const {
 }
 
 Eigen::Matrix<double, 6, 1> HoverScenario::UavImu(double t, const Eigen::Vector3d& g_W) const {
-  return IdealImu(UavRotation(t), UavAcceleration(t), UavBodyRate(t), g_W);
+  return testing::IdealImu(UavRotation(t), UavAcceleration(t), UavBodyRate(t), g_W);
 }
 
 Eigen::Vector3d HoverScenario::UgvPosition(double t) const { return Path(UgvWarp(t, 0), 0); }
@@ -309,4 +309,4 @@ Eigen::Matrix3d HoverScenario::UgvRotation(double t) const {
   return so3::FromRollPitchYaw(0.0, 0.0, UgvYaw(t));
 }
 
-}  // namespace kestrel::testing
+}  // namespace kestrel::sim

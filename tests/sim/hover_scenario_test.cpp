@@ -1,6 +1,7 @@
-// kestrel::testing::HoverScenario: analytic truth against numeric derivatives,
-// the time warp's shape, hover behaviour, and the IMU it implies.
-#include "kestrel/testing/hover_scenario.hpp"
+// kestrel::sim::HoverScenario (examples/uav_ugv, the study's motion): analytic
+// truth against numeric derivatives, the time warp's shape, hover behaviour, and
+// the IMU it implies.
+#include "hover_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 
 #include "kestrel/so3.hpp"
 
-namespace kestrel::testing {
+namespace kestrel::sim {
 namespace {
 
 // Central differences with step h: truncation ~h^2/6 |f'''|. The fastest terms
@@ -350,4 +351,4 @@ TEST(HoverScenario, RejectsOverlappingWindows) {
 }
 
 }  // namespace
-}  // namespace kestrel::testing
+}  // namespace kestrel::sim
