@@ -91,6 +91,7 @@ kestrel_test(sim_tests
   sim/hover_scenario_test.cpp
   sim/sim_writers_test.cpp
   sim/simulator_test.cpp
+  sim/study_scenario_reference_test.cpp
   LIBS ${SIM_WRITERS_LIBS}
   DEPENDS ${SIM_WRITERS_DEPENDS})
 if(TARGET rosbag_source)
