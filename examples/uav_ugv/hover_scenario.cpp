@@ -17,8 +17,19 @@
 // whose derivative d_k S'(x) / T is the extra path speed).
 // The UGV's u(t) is the running integral of a rise (the rising half of a bump
 // that reaches 1 at ugv_start + ugv_start_ramp and stays there): u(t) = R(t) - R(0).
+//
+// Repetition with period P: copy n >= 1 of the windows adds the same terms at
+// t - n P (its I and C are 0 at t = 0, since it begins after the first period).
+// Copy n can be in progress only for t in [a_0 - r + n P, a_0 - r + (n+1) P)
+// (a_0 the first window's start): the last window's catch-up ends before the
+// next copy's first ramp. So at t only copy n = floor((t - a_0 + r) / P) is
+// evaluated; the copies before it are complete and add their net delay each,
+// sum_k (-d_k + d_k) = 0 with catch-up, -sum_k d_k without. The windows
+// themselves (copy 0) are evaluated as without repetition, so the first period
+// is the same motion bit for bit.
 #include "hover_scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -174,6 +185,18 @@ HoverScenario::HoverScenario(Config config)
     if (!(v >= 0.0) || !std::isfinite(v))
       throw std::invalid_argument(
           "HoverScenario: follow_lag, catch_up, ugv_start_ramp and takeoff_duration must be >= 0");
+  const double P = config_.hover_period;
+  if (!(P >= 0.0) || !std::isfinite(P))
+    throw std::invalid_argument("HoverScenario: hover_period must be >= 0");
+  if (P > 0.0 && !h.empty()) {
+    const double last_end = h.back().end + config_.ramp + config_.catch_up;
+    const double next_ramp = h.front().start - config_.ramp + P;  // the first copy's first ramp
+    if (last_end > next_ramp || !(next_ramp > 0.0))
+      throw std::invalid_argument(
+          "HoverScenario: the hover windows repeat every hover_period = " + std::to_string(P) +
+          " s, but the last one ends (ramp and catch-up included) at " + std::to_string(last_end) +
+          " s, after the first one's copy begins its ramp at " + std::to_string(next_ramp) + " s");
+  }
 }
 
 double HoverScenario::UgvWarp(double t, int derivative) const {
@@ -196,7 +219,52 @@ double HoverScenario::TimeWarp(double t, int derivative) const {
       else s += delay * Transition(t, t0, T, derivative);
     }
   }
+  if (CopyAt(t) >= 1.0) s += CopiesWarp(t, derivative);
   return s;
+}
+
+double HoverScenario::CopyAt(double t) const {
+  const double P = config_.hover_period;
+  if (!(P > 0.0) || config_.hover.empty()) return 0.0;
+  const double first_ramp = config_.hover.front().start - config_.ramp;
+  return std::max(0.0, std::floor((t - first_ramp) / P));
+}
+
+double HoverScenario::CopiesWarp(double t, int derivative) const {
+  const double n = CopyAt(t);
+  if (n < 1.0) return 0.0;
+  const double r = config_.ramp, T = config_.catch_up, tc = t - n * config_.hover_period;
+  double s = 0.0;
+  for (const auto& w : config_.hover) {
+    const double delay = (w.end - w.start) + r;
+    if (derivative == 0) {
+      // Copies 1 .. n-1 are complete: each delayed the UAV by `delay`, made up by its catch-up.
+      if (!(T > 0.0)) s -= (n - 1.0) * delay;
+      s -= Bump(w, r, tc, -1);
+      if (T > 0.0) s += delay * Transition(tc, w.end + r, T, 0);
+    } else {
+      s -= Bump(w, r, tc, derivative - 1);
+      if (T > 0.0) s += delay * Transition(tc, w.end + r, T, derivative);
+    }
+  }
+  return s;
+}
+
+std::vector<HoverScenario::Window> HoverScenario::HoverWindowsUntil(double t_end) const {
+  std::vector<Window> out;
+  for (const auto& w : config_.hover)
+    if (w.start <= t_end) out.push_back(w);
+  const double P = config_.hover_period;
+  if (!(P > 0.0)) return out;
+  for (double n = 1.0;; n += 1.0) {
+    bool any = false;
+    for (const auto& w : config_.hover) {
+      if (w.start + n * P > t_end) break;
+      out.push_back({w.start + n * P, w.end + n * P});
+      any = true;
+    }
+    if (!any) return out;
+  }
 }
 
 double HoverScenario::FlightEnvelope(double t, int derivative) const {
@@ -213,6 +281,11 @@ double HoverScenario::Height(double t, int derivative) const {
 bool HoverScenario::InHover(double t) const {
   for (const auto& w : config_.hover)
     if (t >= w.start && t <= w.end) return true;
+  const double n = CopyAt(t);
+  if (n < 1.0) return false;
+  const double tc = t - n * config_.hover_period;
+  for (const auto& w : config_.hover)
+    if (tc >= w.start && tc <= w.end) return true;
   return false;
 }
 

@@ -60,11 +60,23 @@ namespace kestrel::sim {
 ///   takeoff_duration along a quintic smoothstep; the same envelope F(t) in [0, 1]
 ///   scales the position-hold jitter and the attitude's motion, so on the ground
 ///   the UAV is still: angles = e0 + F(t) (E(t) - e0), e0 = E(takeoff_start).
+/// - Repetition (hover_period > 0): the hover windows recur every hover_period
+///   seconds, forever: copy n (n = 1, 2, ...) of window k is
+///   [start_k + n P, end_k + n P], with its ramps and catch-up, added to s(t)
+///   exactly as the windows themselves. The take-off and the UGV's start happen
+///   once; the UGV drives on and the UAV keeps following, so a long run is the
+///   same flight pattern again (with catch-up, each copy's delay is made up and
+///   the UAV is back at follow_lag behind the UGV between copies; without it the
+///   delays accumulate). The motion stays C2: copies are more plateau bumps.
+///   The first period (t < start_0 - ramp + P) is exactly the motion without
+///   repetition, bit for bit.
 ///
 /// Hover windows must have end > start and their ramps (and catch-ups) must not
 /// overlap (end_k + ramp + catch_up <= start_{k+1} - ramp); with a UGV start, a
 /// window's rising ramp must begin after the UGV is up to speed, follow lag
 /// included (start_k - ramp - follow_lag >= ugv_start + ugv_start_ramp);
+/// with repetition, the last window's catch-up must end before the first window's
+/// first copy begins its ramp (end_last + ramp + catch_up <= start_0 - ramp + P);
 /// otherwise the constructor throws std::invalid_argument. Without a UGV start a
 /// ramp may begin before t = 0 (s(0) = -follow_lag regardless).
 class HoverScenario {
@@ -92,6 +104,7 @@ class HoverScenario {
     double takeoff_duration = 0.0;  ///< s; 0: airborne at `altitude` throughout
     double ground_height = 0.0;     ///< m above the path plane before take-off
     std::vector<Window> hover = DefaultHoverWindows();
+    double hover_period = 0.0;  ///< s; > 0: the windows recur every hover_period s (0: once)
     std::vector<Jitter> jitter_x = DefaultJitterX(), jitter_y = DefaultJitterY(),
                         jitter_z = DefaultJitterZ();  ///< world x, y, z
     double jitter_scale = 1.0;  ///< multiplies every jitter amplitude (0: no jitter)
@@ -111,7 +124,10 @@ class HoverScenario {
   explicit HoverScenario(Config config);
 
   const Config& config() const { return config_; }
+  /// The configured windows (the first period's, without their copies).
   const std::vector<Window>& HoverWindows() const { return config_.hover; }
+  /// Every window that starts at or before t_end, copies included, in time order.
+  std::vector<Window> HoverWindowsUntil(double t_end) const;
   double Duration() const { return config_.duration; }
 
   /// The UAV's path parameter s(t) and its derivatives (derivative 0, 1, 2).
@@ -122,7 +138,8 @@ class HoverScenario {
   double FlightEnvelope(double t, int derivative = 0) const;
   /// The UAV's height above the path plane (without jitter), derivative 0, 1, 2.
   double Height(double t, int derivative = 0) const;
-  /// True inside a window's plateau (start <= t <= end), where s'(t) == 0.
+  /// True inside a window's plateau (start <= t <= end), copies included, where
+  /// s'(t) == 0.
   bool InHover(double t) const;
 
   // UAV (body frame B = IMU frame).
@@ -148,6 +165,13 @@ class HoverScenario {
 
  private:
   Eigen::Vector3d JitterAt(double t, int derivative) const;
+  /// With repetition, the copy n >= 1 whose ramps or catch-up may be in progress
+  /// at t (the copies before it are complete, those after it have not begun);
+  /// 0 in the first period and without repetition.
+  double CopyAt(double t) const;
+  /// The copies' part of s(t) (derivative 0, 1, 2): copy CopyAt(t) evaluated at
+  /// t - n P, plus the net delay of the complete copies before it.
+  double CopiesWarp(double t, int derivative) const;
   /// Roll, pitch, yaw of the UAV and their rates (derivative 0, 1).
   Eigen::Vector3d UavAngles(double t, int derivative) const;
 

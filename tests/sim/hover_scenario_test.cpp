@@ -24,14 +24,14 @@ constexpr double kTol = 1e-6;
 const Eigen::Vector3d kG(0, 0, -9.81);
 
 /// Times covering every piece of the time warp: a regular grid plus points
-/// just around each ramp's edges.
+/// just around each ramp's edges (the repeated windows' too).
 std::vector<double> SampleTimes(const HoverScenario& s) {
   std::vector<double> ts;
   for (double t = 0.0; t <= s.Duration(); t += 0.173) ts.push_back(t);
   const double r = s.config().ramp;
   const auto& c = s.config();
   std::vector<double> edges;
-  for (const auto& w : s.HoverWindows())
+  for (const auto& w : s.HoverWindowsUntil(s.Duration()))
     for (double edge : {w.start - r, w.start, w.end, w.end + r, w.end + r + c.catch_up})
       edges.push_back(edge);
   for (double edge : {c.ugv_start, c.ugv_start + c.ugv_start_ramp, c.ugv_start + c.follow_lag,
@@ -93,6 +93,18 @@ HoverScenario::Config FullConfig() {
 }
 
 TEST(HoverScenario, DerivativesWithStartLagCatchUpAndTakeoff) { CheckDerivatives(HoverScenario(FullConfig())); }
+
+TEST(HoverScenario, DerivativesOverThreeRepeatedPeriods) {
+  // The windows recurring every 150 s (hover_scenario_repetition_test.cpp), with and
+  // without catch-up: the copies' ramps and catch-ups are as smooth as the windows'.
+  for (double catch_up : {15.0, 0.0}) {
+    HoverScenario::Config c = FullConfig();
+    c.catch_up = catch_up;
+    c.hover_period = 150.0;
+    c.duration = 450.0;
+    CheckDerivatives(HoverScenario(c));
+  }
+}
 
 TEST(HoverScenario, TakesOffFromTheStandingUgvAndCatchesUpAfterEachHover) {
   const HoverScenario s(FullConfig());
