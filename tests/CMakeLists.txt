@@ -90,6 +90,7 @@ endif()
 kestrel_test(sim_tests
   sim/hover_scenario_test.cpp
   sim/hover_scenario_repetition_test.cpp
+  sim/long_scenario_test.cpp
   sim/sim_writers_test.cpp
   sim/simulator_test.cpp
   sim/study_scenario_reference_test.cpp

@@ -9,6 +9,7 @@ simulator: kestrel-uav-ugv-sim
 
 seed: 1
 duration: 150            # s
+pattern_period: 150      # s: a longer run repeats the flight (hovers, LiDAR gaps) every 150 s
 start_time: 100          # s, stamp of the first sample on the data's own clock
 gravity: 9.81
 truth_rate_hz: 100       # motion capture, both vehicles

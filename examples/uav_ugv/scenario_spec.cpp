@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim_streams.hpp"
+
 namespace kestrel::sim {
 namespace {
 
@@ -138,6 +140,10 @@ ParamSchema ScenarioSchema() {
   ParamSchema s;
   s.Int("seed", "", "random seed (kestrel simulate --seed overrides)").Default(1).Min(0);
   s.Double("duration", "s", "length of the run").Default(150.0).Min(0, false);
+  s.Double("pattern_period", "s",
+           "a longer run repeats the flight pattern: uav.hover.windows and lidar.windows recur "
+           "every pattern_period s (0: they happen once)")
+      .Default(150.0).Min(0);
   s.Double("start_time", "s", "the data clock's stamp of the first sample").Default(100.0).Min(0);
   s.Double("gravity", "m/s^2", "gravity magnitude (world z up)").Default(9.81).Min(0, false);
   s.Double("truth_rate_hz", "Hz", "motion-capture truth rate, both vehicles").Default(100.0).Min(0, false);
@@ -158,6 +164,7 @@ ScenarioSpec ToSpec(const Params& p) {
   ScenarioSpec sp;
   sp.seed = static_cast<unsigned>(p.Int("seed"));
   sp.duration = p.Double("duration");
+  sp.pattern_period = p.Double("pattern_period");
   sp.start_time = p.Double("start_time");
   sp.gravity = p.Double("gravity");
   sp.truth_rate_hz = p.Double("truth_rate_hz");
@@ -185,12 +192,22 @@ ScenarioSpec ToSpec(const Params& p) {
   m.hover = Pairs(hv, "windows");
   m.ramp = hv.Double("ramp");
   m.jitter_scale = hv.Double("jitter_scale");
-  try {
+  try {  // the windows alone first, then their repetition
     HoverScenario check(m);
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
     if (why.rfind("HoverScenario: ", 0) == 0) why = why.substr(15);
     hv.Fail("windows", why + " (uav.hover.ramp, uav.catch_up, uav.follow_lag and ugv.start count)");
+  }
+  m.hover_period = sp.pattern_period;
+  try {
+    HoverScenario check(m);
+  } catch (const std::invalid_argument&) {
+    const double span = m.hover.back().end + m.ramp + m.catch_up - (m.hover.front().start - m.ramp);
+    p.Fail("pattern_period", "the hover windows take " + ShortestDecimal(span) +
+                                 " s from the first one's rising ramp to the last one's catch-up "
+                                 "(uav.hover.ramp, uav.catch_up count): a period must be at least that "
+                                 "long, and its copies must begin after t = 0 (0: no repetition)");
   }
 
   const Params& imu = p.Struct("imu");

@@ -35,7 +35,7 @@ struct LidarSpec {  ///< the UGV's LiDAR detecting the UAV
   double azimuth_fov = 360.0;                          ///< deg, centred on the UGV's heading
   double min_range = 1.0, max_range = 12.0;            ///< m
   double detection_probability = 0.8;
-  std::vector<HoverScenario::Window> windows;  ///< visibility: windows
+  std::vector<HoverScenario::Window> windows;  ///< visibility: windows (recurring every pattern_period)
 };
 
 struct UwbSpec {
@@ -60,6 +60,9 @@ struct OutputSpec {
 struct ScenarioSpec {
   unsigned seed = 1;
   double duration = 150.0;    ///< s
+  /// s; a longer run repeats the flight pattern: hover and LiDAR windows recur
+  /// every pattern_period s (0: they happen once). Sets motion.hover_period.
+  double pattern_period = 150.0;
   double start_time = 100.0;  ///< s, the data clock's stamp of t = 0
   double gravity = 9.81;
   double truth_rate_hz = 100;

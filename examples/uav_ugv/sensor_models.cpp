@@ -117,9 +117,14 @@ class IntervalCollector {
   std::vector<std::pair<Time, Time>> out_;
 };
 
-bool Inside(const std::vector<HoverScenario::Window>& windows, double t) {
-  for (const auto& w : windows)
-    if (t >= w.start && t < w.end) return true;
+/// Whether start <= t < end for one of `windows` or for one of its copies
+/// shifted by a whole number of periods (period 0: the windows alone).
+bool Inside(const std::vector<HoverScenario::Window>& windows, double period, double t) {
+  for (const auto& w : windows) {
+    // The latest copy that has begun (the windows themselves when none has).
+    const double n = period > 0.0 ? std::max(0.0, std::floor((t - w.start) / period)) : 0.0;
+    if (t >= w.start + n * period && t < w.end + n * period) return true;
+  }
   return false;
 }
 
@@ -228,7 +233,7 @@ SimData Simulate(const ScenarioSpec& sp) {
       const Eigen::Vector3d rel = R.transpose() * (sc.UavPosition(t) - mount_W);  // LiDAR frame
       bool in_view;
       if (li.visibility == "windows") {
-        in_view = Inside(li.windows, t);
+        in_view = Inside(li.windows, sp.pattern_period, t);
       } else {
         const double range = rel.norm();
         const double elevation = std::atan2(rel.z(), std::hypot(rel.x(), rel.y())) / kDeg;
@@ -336,8 +341,8 @@ SimData Simulate(const ScenarioSpec& sp) {
 
   SimIntervals hover{"hover_windows", {}};
   const Time t0 = FromSeconds(sp.start_time);
-  for (const auto& w : sc.HoverWindows())
-    if (w.start <= sp.duration) hover.intervals.push_back({t0 + FromSeconds(w.start), t0 + FromSeconds(w.end)});
+  for (const auto& w : sc.HoverWindowsUntil(sp.duration))
+    hover.intervals.push_back({t0 + FromSeconds(w.start), t0 + FromSeconds(w.end)});
   data.annotations.push_back(std::move(hover));
   return data;
 }
