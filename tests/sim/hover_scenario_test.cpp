@@ -1,6 +1,7 @@
-// kestrel::testing::HoverScenario: analytic truth against numeric derivatives,
-// the time warp's shape, hover behaviour, and the IMU it implies.
-#include "kestrel/testing/hover_scenario.hpp"
+// kestrel::sim::HoverScenario (examples/uav_ugv, the study's motion): analytic
+// truth against numeric derivatives, the time warp's shape, hover behaviour, and
+// the IMU it implies.
+#include "hover_scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 
 #include "kestrel/so3.hpp"
 
-namespace kestrel::testing {
+namespace kestrel::sim {
 namespace {
 
 // Central differences with step h: truncation ~h^2/6 |f'''|. The fastest terms
@@ -23,14 +24,14 @@ constexpr double kTol = 1e-6;
 const Eigen::Vector3d kG(0, 0, -9.81);
 
 /// Times covering every piece of the time warp: a regular grid plus points
-/// just around each ramp's edges.
+/// just around each ramp's edges (the repeated windows' too).
 std::vector<double> SampleTimes(const HoverScenario& s) {
   std::vector<double> ts;
   for (double t = 0.0; t <= s.Duration(); t += 0.173) ts.push_back(t);
   const double r = s.config().ramp;
   const auto& c = s.config();
   std::vector<double> edges;
-  for (const auto& w : s.HoverWindows())
+  for (const auto& w : s.HoverWindowsUntil(s.Duration()))
     for (double edge : {w.start - r, w.start, w.end, w.end + r, w.end + r + c.catch_up})
       edges.push_back(edge);
   for (double edge : {c.ugv_start, c.ugv_start + c.ugv_start_ramp, c.ugv_start + c.follow_lag,
@@ -92,6 +93,18 @@ HoverScenario::Config FullConfig() {
 }
 
 TEST(HoverScenario, DerivativesWithStartLagCatchUpAndTakeoff) { CheckDerivatives(HoverScenario(FullConfig())); }
+
+TEST(HoverScenario, DerivativesOverThreeRepeatedPeriods) {
+  // The windows recurring every 150 s (hover_scenario_repetition_test.cpp), with and
+  // without catch-up: the copies' ramps and catch-ups are as smooth as the windows'.
+  for (double catch_up : {15.0, 0.0}) {
+    HoverScenario::Config c = FullConfig();
+    c.catch_up = catch_up;
+    c.hover_period = 150.0;
+    c.duration = 450.0;
+    CheckDerivatives(HoverScenario(c));
+  }
+}
 
 TEST(HoverScenario, TakesOffFromTheStandingUgvAndCatchesUpAfterEachHover) {
   const HoverScenario s(FullConfig());
@@ -350,4 +363,4 @@ TEST(HoverScenario, RejectsOverlappingWindows) {
 }
 
 }  // namespace
-}  // namespace kestrel::testing
+}  // namespace kestrel::sim
