@@ -32,3 +32,15 @@ variants:
   fixed_lag_10:
     description: fixed-lag 10 s
     set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.velocity.enabled: true, estimator.type: fixed_lag, estimator.window_s: 10}
+  # The same with a 1 degree prior on the first state's attitude (the study's
+  # UAV starts from a known attitude): without it, yaw is unobservable until
+  # the UAV first accelerates, and a causal estimator cannot know it then.
+  batch_att:
+    description: batch, first-state attitude prior 1 deg
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.velocity.enabled: true, bodies.uav.prior.attitude_deg: 1}
+  fixed_lag_1_att:
+    description: fixed-lag 1 s, first-state attitude prior 1 deg
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.velocity.enabled: true, bodies.uav.prior.attitude_deg: 1, estimator.type: fixed_lag, estimator.window_s: 1}
+  fixed_lag_3_att:
+    description: fixed-lag 3 s, first-state attitude prior 1 deg
+    set: {factors.altimeter.enabled: true, factors.hover.enabled: true, factors.velocity.enabled: true, bodies.uav.prior.attitude_deg: 1, estimator.type: fixed_lag, estimator.window_s: 3}
