@@ -4,6 +4,8 @@
 
 #if KESTREL_SIM_WITH_ROSBAG
 
+#include <unistd.h>
+
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -168,7 +170,9 @@ void WriteBag(const SimData& data, const std::string& path) {
     if (ec || !fs::is_directory(parent))
       throw Error(path + ": cannot create the folder " + parent.string() + ": " + ec.message());
   }
-  const std::string tmp = path + ".tmp";
+  // Unique per process: two writers of one path (a rerun beside an orphan)
+  // never share a temporary file.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   try {
     rosbag::Bag bag;
     bag.open(tmp, rosbag::bagmode::Write);

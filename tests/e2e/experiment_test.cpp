@@ -97,5 +97,28 @@ TEST(Experiment, AKilledExperimentResumesSkippingFinishedRuns) {
   EXPECT_NE(again.output.find("resuming: 4 finished run(s) kept"), std::string::npos) << again.output;
 }
 
+// Killed with SIGKILL (no clean-up possible) while its simulators run: they
+// die with it (PR_SET_PDEATHSIG in the process pool) instead of writing on
+// into the folder a rerun uses.
+TEST(Experiment, ChildrenDieWithAKilledExperiment) {
+  test::TempDir dir;
+  std::string exp = Experiment();
+  exp.replace(exp.find("duration=30"), 11, "duration=3000");  // a simulation of several seconds
+  test::WriteText(dir.File("exp.yaml"), exp);
+  const std::string out = dir.File("out");
+  const std::string cmd = std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") + " -j 2 -o " + out;
+  // Start it, wait until a simulator of this experiment runs, kill the
+  // experiment alone (not its process group), then count what is left
+  // ("[d]ata": a pattern that does not match this shell's own command line).
+  auto r = test::RunCommand("bash -c '" + cmd + " > /dev/null 2>&1 & pid=$!; "
+                            "for i in $(seq 400); do pgrep -f -- \"" + out + "/[d]ata\" > /dev/null && break; sleep 0.05; done; "
+                            "pgrep -f -- \"" + out + "/[d]ata\" > /dev/null && echo SIMULATING; "
+                            "kill -9 $pid; wait $pid 2> /dev/null; sleep 1; "
+                            "echo LEFT $(pgrep -f -- \"" + out + "/[d]ata\" | wc -l)'");
+  ASSERT_NE(r.output.find("SIMULATING"), std::string::npos) << "no simulator was seen running:\n" << r.output;
+  EXPECT_NE(r.output.find("LEFT 0"), std::string::npos) << r.output;
+  test::RunCommand("pkill -9 -f -- \"" + out + "/[d]ata\"");  // whatever the outcome, nothing outlives the test
+}
+
 }  // namespace
 }  // namespace kestrel

@@ -33,6 +33,17 @@ namespace {
 
 namespace fs = std::filesystem;
 using sim::SimData;
+
+/// True when a writer's temporary file of `path` (`path.tmp.<pid>`) is left beside it.
+bool TemporaryLeftBeside(const std::string& path) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (!fs::is_directory(p.parent_path(), ec)) return false;
+  const std::string prefix = p.filename().string() + ".tmp";
+  for (const auto& e : fs::directory_iterator(p.parent_path(), ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return true;
+  return false;
+}
 using sim::SimStream;
 using sim::StreamKind;
 
@@ -220,7 +231,7 @@ TEST_F(SimWritersTest, BagReadsBackThroughTheRosbagSourceExactly) {
   const std::string bag = dir_.File("out/sim.bag");  // the folder is created
   sim::WriteBag(d, bag);
   EXPECT_TRUE(fs::is_regular_file(bag));
-  EXPECT_FALSE(fs::exists(bag + ".tmp"));
+  EXPECT_FALSE(TemporaryLeftBeside(bag));
 
   // As a pipeline would read it, checking every frame_id.
   const auto got = ReadAll("rosbag", "file: " + bag + R"(
@@ -340,14 +351,14 @@ TEST_F(SimWritersTest, BagWriteFailuresNameThePathAndLeaveNoFile) {
   const std::string under_file = dir_.File("plain_file/sim.bag");
   EXPECT_EQ(error_of(under_file, d).rfind(under_file + ": ", 0), 0u) << error_of(under_file, d);
   EXPECT_FALSE(fs::exists(under_file));
-  EXPECT_FALSE(fs::exists(under_file + ".tmp"));
+  EXPECT_FALSE(TemporaryLeftBeside(under_file));
   // The final name is taken by a folder: the finished temporary is removed.
   fs::create_directories(dir_.File("taken.bag"));
   const std::string taken = dir_.File("taken.bag");
   const std::string e = error_of(taken, d);
   EXPECT_EQ(e.rfind(taken + ": cannot rename the finished bag", 0), 0u) << e;
   EXPECT_TRUE(fs::is_directory(taken));
-  EXPECT_FALSE(fs::exists(taken + ".tmp"));
+  EXPECT_FALSE(TemporaryLeftBeside(taken));
   // A stream a bag cannot hold.
   SimData bias = d;
   for (auto& s : bias.streams) s.in_bag = s.in_bag || s.kind == StreamKind::kBias;
@@ -357,7 +368,7 @@ TEST_F(SimWritersTest, BagWriteFailuresNameThePathAndLeaveNoFile) {
             std::string::npos)
       << error_of(p, bias);
   EXPECT_FALSE(fs::exists(p));
-  EXPECT_FALSE(fs::exists(p + ".tmp"));
+  EXPECT_FALSE(TemporaryLeftBeside(p));
 }
 
 #else

@@ -1,9 +1,11 @@
 #include "experiment/process_pool.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <cerrno>
 #include <cstring>
@@ -17,19 +19,38 @@ namespace kestrel {
 
 namespace {
 
+// fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: a run (or a
+// simulator) dies with the experiment that started it, however that one ends
+// (SIGKILL included), instead of running on as an orphan that writes into the
+// folder a rerun uses.
 pid_t Start(const Job& job) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, job.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   std::vector<char*> argv;
   for (const auto& a : job.argv) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw Error(job.name + ": cannot start " + job.argv[0] + ": " + std::strerror(rc));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw Error(job.name + ": cannot start " + job.argv[0] + ": " + std::strerror(errno));
+  if (pid == 0) {  // the child: async-signal-safe calls only until exec
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the experiment died before the line above
+    const int out = ::open(job.log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0) ::_exit(126);
+    ::dup2(out, STDOUT_FILENO);
+    ::dup2(out, STDERR_FILENO);
+    if (out > STDERR_FILENO) ::close(out);
+    const int in = ::open("/dev/null", O_RDONLY);
+    if (in >= 0 && in != STDIN_FILENO) {
+      ::dup2(in, STDIN_FILENO);
+      ::close(in);
+    }
+    ::execve(argv[0], argv.data(), environ);
+    const char* what = "cannot start the program: ";
+    const char* why = std::strerror(errno);
+    (void)!::write(STDERR_FILENO, what, std::strlen(what));
+    (void)!::write(STDERR_FILENO, why, std::strlen(why));
+    (void)!::write(STDERR_FILENO, "\n", 1);
+    ::_exit(127);
+  }
   return pid;
 }
 
