@@ -35,6 +35,7 @@ add_library(kestrel SHARED
   src/evaluation/trajectory_metrics.cpp
   src/evaluation/truth_track.cpp
   src/io/atomic_file.cpp
+  src/io/output_lock.cpp
   src/io/run_outputs.cpp
   src/util/find_program.cpp
 )

@@ -121,6 +121,7 @@ kestrel_test(e2e_tests
   e2e/study_factors_test.cpp
   e2e/robust_loss_test.cpp
   e2e/experiment_test.cpp
+  e2e/output_folder_test.cpp
   e2e/simulate_cli_test.cpp
   e2e/estimators_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "estimation/solution_health.hpp"
 #include "estimation/session.hpp"
+#include "io/output_lock.hpp"
 #include "io/run_outputs.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -38,11 +39,31 @@ int Run(const RunOptions& o) {
   std::size_t warnings = 0;
   {
     Session session(p);
-    session.Prepare();             // set-up checks before anything is written
-    WriteResolvedPipeline(p, dir);  // before the run, so a failed run keeps it
+    session.Prepare();  // set-up checks before anything is written
+    const OutputLock lock(dir);  // one run per folder (io/output_lock.hpp)
+    // The resolved pipeline is written before the run, so that a failed run
+    // keeps it, but under a pending name until the run has ended (done or
+    // failed): a run killed on its way leaves the outputs of the run before
+    // it together with that run's pipeline.resolved.yaml.
+    const std::string resolved = (std::filesystem::path(dir) / "pipeline.resolved.yaml").string();
+    const std::string pending = WriteResolvedPipeline(p, dir, "pipeline.resolved.yaml.pending");
+    auto promote = [&] {
+      std::error_code ec;
+      std::filesystem::rename(pending, resolved, ec);
+      if (ec) throw Error(resolved + ": cannot rename " + pending + " to it: " + ec.message());
+    };
     if (!o.quiet) spdlog::info("running pipeline '{}' ({}), estimator {}", p.name, o.pipeline, p.estimator.String("type"));
-    session.Run();
-    files = WriteRunOutputs(session, dir);
+    try {
+      session.Run();
+      files = WriteRunOutputs(session, dir);
+    } catch (...) {
+      try {
+        promote();
+      } catch (const std::exception&) {  // the run's own error is the one to report
+      }
+      throw;
+    }
+    promote();
     const RunReport& r = session.report();
     if (!o.quiet) {
       long factors = 0;

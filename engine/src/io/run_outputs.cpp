@@ -133,7 +133,7 @@ void AbsolutePaths(config::Node& root, const Params& params) {
 
 }  // namespace
 
-std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir) {
+std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir, const std::string& name) {
   EnsureDirectory(dir);
   config::Node tree = pipeline.tree;
   AbsolutePaths(tree, pipeline.data.params);
@@ -146,7 +146,7 @@ std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& d
     for (const auto& p : pipeline.plugin_paths) list.items.push_back(config::Node::Scalar(p, {}));
     tree.Set("plugin_paths", list);
   }
-  std::string path = (fs::path(dir) / "pipeline.resolved.yaml").string();
+  std::string path = (fs::path(dir) / name).string();
   WriteFileAtomically(path, "# resolved from " + pipeline.file +
                                 " (extends merged, --set applied, paths made absolute)\n" + config::ToYaml(tree));
   return path;

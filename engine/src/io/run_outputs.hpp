@@ -14,7 +14,8 @@
 namespace kestrel {
 
 /// Writes the resolved pipeline first (before the run, so a failed run keeps it).
-std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir);
+std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir,
+                                  const std::string& name = "pipeline.resolved.yaml");
 
 /// Writes every result file; returns their paths.
 std::vector<std::string> WriteRunOutputs(const Session& session, const std::string& dir);
