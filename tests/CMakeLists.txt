@@ -124,6 +124,7 @@ kestrel_test(e2e_tests
   e2e/output_folder_test.cpp
   e2e/simulate_cli_test.cpp
   e2e/estimators_test.cpp
+  e2e/sparse_fixes_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 
 # The SDK: install, then build and test the out-of-tree examples against it.

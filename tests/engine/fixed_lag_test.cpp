@@ -8,6 +8,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Dense>
+#include <cstdlib>
 #include <map>
 #include <random>
 
@@ -315,6 +316,99 @@ TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) 
   ASSERT_EQ(P_fl.rows(), 15);
   EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm()) << "fixed-lag\n" << P_fl.diagonal().transpose()
                                                             << "\nbatch\n" << P_batch.diagonal().transpose();
+}
+
+// Sparse fixes stretch the window (FixedLagOptions::min_epochs): it reaches
+// back to the third newest fix, so that updates every fourth state
+// marginalise several states at once, one stamp at a time. The newest state's
+// estimate and marginal must still equal the batch's, and the window must be
+// exactly what the options say.
+TEST(FixedLagSmoother, AWindowStretchedOverThreeFixesStillEqualsTheBatchMarginal) {
+  constexpr int kStates = 40;
+  constexpr double kDt = 0.1;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 1);
+  struct Made {
+    std::vector<int> states;
+    std::shared_ptr<StateResidual> r;
+    bool fix = false;
+  };
+  std::vector<Made> factors;
+  NavState::Tangent prior_sigma;
+  prior_sigma << 0.01, 0.01, 0.01, 0.5, 0.5, 0.5, 0.3, 0.3, 0.3, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
+  factors.push_back({{0}, std::make_shared<StatePrior>(NavState(), prior_sigma)});
+  std::vector<std::vector<int>> by_state(kStates);
+  by_state[0].push_back(0);
+  std::vector<double> fix_times;
+  for (int i = 0; i < kStates; ++i) {
+    if (i > 0) {
+      by_state[i].push_back(static_cast<int>(factors.size()));
+      factors.push_back({{i - 1, i}, std::make_shared<ChainFactor>(kDt)});
+    }
+    if (i % 3 == 0) {
+      Eigen::Vector3d z(0.5 * i * kDt + 0.1 * noise(rng), 0.1 * noise(rng), 1 + 0.1 * noise(rng));
+      by_state[i].push_back(static_cast<int>(factors.size()));
+      factors.push_back({{i}, std::make_shared<PositionFix>(z, 0.1), true});
+    }
+  }
+  auto add = [&](Graph& g, int k) {
+    GraphFactor gf;
+    gf.cost = std::make_unique<StateCost>(factors[k].r, std::vector<StateCost::Slot>(factors[k].states.size()));
+    for (int s : factors[k].states) gf.states.push_back({0, s});
+    gf.instance = factors[k].fix ? 1 : 0;
+    gf.stamp = FromSeconds(factors[k].states.back() * kDt);
+    g.AddFactor(std::move(gf));
+  };
+  Params solver = TightSolver();
+  Graph fl;
+  fl.AddBody("chain", false);
+  FixedLagOptions o;
+  o.window_s = 0.15;  // alone: two states
+  o.min_epochs = 3;
+  o.max_window_s = 2.0;
+  o.max_iterations = 50;
+  o.covariance = true;
+  FixedLagSmoother smoother(solver, o);
+  smoother.SetEpochTest([](const GraphFactor& f) { return f.instance == 1; });
+  std::vector<double> fixes_seen;
+  for (int i = 0; i < kStates; ++i) {
+    fl.AddState(0, FromSeconds(i * kDt), i == 0 ? NavState() : fl.Get({0, i - 1}));
+    for (int k : by_state[i]) {
+      add(fl, k);
+      if (factors[k].fix) fixes_seen.push_back(i * kDt);
+    }
+    if (i % 4 != 3 && i != kStates - 1) continue;
+    const Time t = FromSeconds(i * kDt);
+    // The cutoff the options describe: t - window_s, moved back to the third
+    // newest fix, not past t - max_window_s (until three fixes: t - max_window_s).
+    const double reach = fixes_seen.size() >= 3 ? fixes_seen[fixes_seen.size() - 3] : i * kDt - 2.0;
+    const double expected = std::min(i * kDt - 0.15, std::max(reach, i * kDt - 2.0));
+    const int first_before = i - smoother.window_states() + 1;
+    SolveReport r = smoother.Update(fl, t);
+    ASSERT_TRUE(r.usable) << r.message;
+    EXPECT_LE(std::llabs(static_cast<long long>(smoother.Cutoff(t) - FromSeconds(expected))), 2)  // ns rounding
+        << "update at state " << i;
+    // Every state before the cutoff has left (one stamp at a time), the rest are in the window.
+    int first_live = 0;
+    while (first_live * kDt < expected - 1e-9) ++first_live;
+    EXPECT_EQ(smoother.window_states(), i - first_live + 1) << "update at state " << i << ", first live before "
+                                                            << first_before;
+  }
+  EXPECT_GT(smoother.marginalized_states(), 25);
+  Graph batch;
+  batch.AddBody("chain", false);
+  for (int i = 0; i < kStates; ++i) batch.AddState(0, FromSeconds(i * kDt), NavState());
+  for (std::size_t k = 0; k < factors.size(); ++k) add(batch, static_cast<int>(k));
+  BatchSmoother bs(solver);
+  ASSERT_TRUE(bs.Solve(batch).usable);
+  const NavState a = fl.Get({0, kStates - 1});
+  const NavState b = batch.Get({0, kStates - 1});
+  EXPECT_LT((a.p_W - b.p_W).norm(), 1e-9);
+  EXPECT_LT((a.v_W - b.v_W).norm(), 1e-9);
+  const Eigen::MatrixXd P_batch = FullInformation(batch).inverse().bottomRightCorner(15, 15);
+  const Eigen::MatrixXd& P_fl = smoother.NewestCovariance();
+  ASSERT_EQ(P_fl.rows(), 15);
+  EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm());
 }
 
 // A body without a motion model has its newest state held (FixedLagOptions::

@@ -25,6 +25,8 @@ BatchEstimator::BatchEstimator(const Pipeline& pipeline)
   if (init.String("mode") == "fixed_lag" && !AnyGuessFromTruth(pipeline)) {
     FixedLagOptions o = FixedLagOptionsFrom(pipeline, /*release=*/false);
     o.window_s = init.Double("window_s");
+    o.min_epochs = static_cast<int>(init.Int("min_epochs"));
+    o.max_window_s = init.Double("max_window_s");
     o.max_iterations = static_cast<int>(init.Int("max_iterations"));
     o.max_time_s = 0;
     o.covariance = false;
@@ -38,6 +40,7 @@ void BatchEstimator::OnNewState(EstimatorHost& host, Time stamp) {
   next_update_ = stamp + period_;
   auto t0 = std::chrono::steady_clock::now();
   host.InitialiseNewStates();
+  CountEpochs(host, *pass_);
   SolveReport r = pass_->Update(host.graph(), stamp);
   RunReport& rep = host.report();
   ++rep.initialisation_updates;
@@ -79,6 +82,7 @@ void BatchEstimator::Finish(EstimatorHost& host) {
     health.CheckCovariance(rep.covariance_error);
   }
   health.CheckInstances(host.all_stats());
+  health.CheckFit(host.all_stats(), g.TangentDimension());
   health.Finish();
 }
 

@@ -14,6 +14,8 @@ FixedLagOptions FixedLagOptionsFrom(const Pipeline& pipeline, bool release) {
   FixedLagOptions o;
   for (const auto& b : pipeline.bodies) o.hold_newest.push_back(!b.motion);
   o.window_s = est.Double("window_s");
+  o.min_epochs = static_cast<int>(est.Int("min_epochs"));
+  o.max_window_s = est.Double("max_window_s");
   const Params& u = est.Struct("update");
   o.max_iterations = static_cast<int>(u.Int("max_iterations"));
   o.max_time_s = u.Double("max_time_s");
@@ -35,6 +37,11 @@ FixedLagSmoother::LeaveFn CountLeaving(EstimatorHost& host) {
   };
 }
 
+void CountEpochs(EstimatorHost& host, FixedLagSmoother& smoother) {
+  if (smoother.HasEpochTest()) return;
+  smoother.SetEpochTest([&host](const GraphFactor& f) { return host.stats(f.instance).kind == "factor"; });
+}
+
 FixedLagEstimator::FixedLagEstimator(const Pipeline& pipeline)
     : smoother_(pipeline.estimator.Struct("solver"), FixedLagOptionsFrom(pipeline, /*release=*/true)),
       period_(FromSeconds(pipeline.estimator.Struct("update").Double("period_s"))),
@@ -54,6 +61,7 @@ void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
   host.InitialiseNewStates();
   Graph& g = host.graph();
   const auto leave = CountLeaving(host);
+  CountEpochs(host, smoother_);
   auto t0 = std::chrono::steady_clock::now();
   SolveReport r = smoother_.Update(g, stamp, leave);
   const auto tr = std::chrono::steady_clock::now();
@@ -162,6 +170,7 @@ void FixedLagEstimator::Finish(EstimatorHost& host) {
   rep.late_factors += smoother_.dropped_factors();
   if (covariance_) host.health().CheckCovariance(smoother_.covariance_error());
   host.health().CheckInstances(host.all_stats());
+  host.health().CheckFit(host.all_stats(), host.graph().TangentDimension());
   host.health().Finish();
 }
 

@@ -22,6 +22,10 @@ FixedLagOptions FixedLagOptionsFrom(const Pipeline& pipeline, bool release);
 /// (chi2 and dof at that moment, or a gate rejection).
 FixedLagSmoother::LeaveFn CountLeaving(EstimatorHost& host);
 
+/// Gives `smoother` its epoch test, once: measurement factors (instances of
+/// kind "factor") count, motion models and first-state priors do not.
+void CountEpochs(EstimatorHost& host, FixedLagSmoother& smoother);
+
 class FixedLagEstimator final : public Estimator {
  public:
   explicit FixedLagEstimator(const Pipeline& pipeline);

@@ -69,6 +69,10 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
     }
     for (const auto& s : f.states) RegisterState(graph, s);
     if (f.rejected) continue;
+    if (options_.min_epochs > 0 && is_epoch_ && is_epoch_(f)) {
+      epochs_.insert(f.stamp);
+      while (static_cast<int>(epochs_.size()) > options_.min_epochs) epochs_.erase(epochs_.begin());
+    }
     Active a;
     a.factor = static_cast<int>(next_factor_);
     a.states = f.states;
@@ -204,7 +208,7 @@ SolveReport FixedLagSmoother::Update(Graph& graph, Time newest, const LeaveFn& o
   const auto t3 = Clock::now();
   if (options_.covariance) ComputeNewestCovariance(graph);
   const auto t4 = Clock::now();
-  if (r.usable) MarginalizeBefore(graph, newest - FromSeconds(options_.window_s), on_leave);
+  if (r.usable) MarginalizeBefore(graph, Cutoff(newest), on_leave);
   const auto t5 = Clock::now();
   auto sec = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   timing_.add += sec(t0, t1);
@@ -216,23 +220,44 @@ SolveReport FixedLagSmoother::Update(Graph& graph, Time newest, const LeaveFn& o
   return r;
 }
 
+Time FixedLagSmoother::Cutoff(Time newest) const {
+  const Time cutoff = newest - FromSeconds(options_.window_s);
+  if (options_.min_epochs <= 0) return cutoff;
+  const Time floor = newest - FromSeconds(options_.max_window_s);
+  const Time reach = static_cast<int>(epochs_.size()) >= options_.min_epochs ? *epochs_.begin() : floor;
+  return std::min(cutoff, std::max(reach, floor));
+}
+
 void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveFn& on_leave) {
-  std::set<std::pair<int, int>> leaving;  // (body, index)
-  std::vector<double*> remove;
+  // The leaving states, grouped by stamp (a body and its followers), oldest first.
+  std::map<Time, std::set<std::pair<int, int>>> by_stamp;
   std::vector<int> new_first = first_live_;
   // (a held state is its body's newest: it never leaves here)
   for (int b = 0; b < graph.NumBodies(); ++b) {
     const auto& st = graph.States(b);
     int i = first_live_[b];
     while (i + 1 < registered_[b] && st[i].stamp < cutoff) {
-      leaving.insert({b, i});
-      StateBlocks& blocks = graph.Blocks(st[i].ref);
-      for (int k = 0; k < StateBlocks::kNumBlocks; ++k) remove.push_back(blocks.Block(k));
+      by_stamp[st[i].stamp].insert({b, i});
       ++i;
     }
     new_first[b] = i;
   }
-  if (leaving.empty()) return;
+  // One group at a time: each Schur complement is then over one group's
+  // blocks (15-18 dimensions), and a chain of n states costs n small
+  // eliminations instead of one dense one of 15 n (sparse fixes stretch the
+  // window by 10 s at a time: 100 states at once). Eliminating in sequence
+  // gives the same prior at the same linearisation point.
+  for (const auto& [stamp, group] : by_stamp) MarginalizeGroup(graph, group, on_leave);
+  first_live_ = new_first;
+}
+
+void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<int, int>>& leaving,
+                                        const LeaveFn& on_leave) {
+  std::vector<double*> remove;
+  for (const auto& [b, i] : leaving) {
+    StateBlocks& blocks = graph.Blocks(StateRef{b, i});
+    for (int k = 0; k < StateBlocks::kNumBlocks; ++k) remove.push_back(blocks.Block(k));
+  }
   auto touches = [&](const std::vector<StateRef>& states) {
     for (const auto& s : states)
       if (leaving.count({s.body, s.index})) return true;
@@ -284,7 +309,6 @@ void FixedLagSmoother::MarginalizeBefore(Graph& graph, Time cutoff, const LeaveF
     priors_.push_back(std::move(m.prior));
   }
   marginalized_states_ += static_cast<long>(leaving.size());
-  first_live_ = new_first;
 }
 
 void FixedLagSmoother::Finish(Graph& graph, const LeaveFn& on_leave) {

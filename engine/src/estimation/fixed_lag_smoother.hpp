@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <set>
 #include <unordered_map>
 #include <vector>
 
@@ -22,6 +23,14 @@ namespace kestrel {
 
 struct FixedLagOptions {
   double window_s = 3.0;      ///< states older than newest - window_s leave (a body's newest never does)
+  /// The window reaches back at least to the min_epochs-th newest distinct
+  /// stamp of the factors that count as epochs (SetEpochTest: measurement
+  /// factors, not motion models or priors), but never beyond newest -
+  /// max_window_s. With sparse absolute measurements (a fix every 10 s) a
+  /// window of fewer than three leaves velocity and yaw to the marginal prior
+  /// alone, linearised wherever the start put them (docs/pipeline.md 15.4).
+  int min_epochs = 0;
+  double max_window_s = 60.0;
   int max_iterations = 10;    ///< per update
   double max_time_s = 0.0;    ///< per update (0: no limit)
   double initial_trust_region_radius = 1e12;  ///< warm starts: nearly Gauss-Newton
@@ -50,6 +59,14 @@ class FixedLagSmoother {
   /// `newest`, gates the new factors, then marginalises the states older than
   /// newest - window_s.
   SolveReport Update(Graph& graph, Time newest, const LeaveFn& on_leave = nullptr);
+
+  /// Which graph factors are measurement epochs for options.min_epochs (the
+  /// estimator knows the instances' kinds). Without it, none is.
+  void SetEpochTest(std::function<bool(const GraphFactor&)> is_epoch) { is_epoch_ = std::move(is_epoch); }
+  bool HasEpochTest() const { return static_cast<bool>(is_epoch_); }
+
+  /// The stamp before which states leave at an update ending at `newest`.
+  Time Cutoff(Time newest) const;
 
   /// Reports every factor still in the window through `on_leave` (end of run).
   void Finish(Graph& graph, const LeaveFn& on_leave);
@@ -100,6 +117,8 @@ class FixedLagSmoother {
   bool Gate(Graph& graph);
   void ComputeNewestCovariance(Graph& graph);
   void MarginalizeBefore(Graph& graph, Time cutoff, const LeaveFn& on_leave);
+  /// Marginalises the (body, index) states of one stamp into a prior.
+  void MarginalizeGroup(Graph& graph, const std::set<std::pair<int, int>>& leaving, const LeaveFn& on_leave);
   BlockInfo Info(double* block) const;
   std::vector<LinearTerm> Terms(Graph& graph, const std::vector<const Active*>& entries) const;
 
@@ -120,6 +139,8 @@ class FixedLagSmoother {
     bool position_only = false;
   };
   std::unordered_map<const double*, Owner> owner_;
+  std::function<bool(const GraphFactor&)> is_epoch_;
+  std::set<Time> epochs_;  ///< the newest distinct epoch stamps (at most min_epochs kept)
   Eigen::MatrixXd newest_cov_;
   std::vector<int> newest_cov_offsets_;
   std::string cov_error_;

@@ -21,6 +21,9 @@ ParamSchema HealthSchema() {
            "(motion models and priors: above high only)")
       .Default({0.05, 10.0});
   s.Int("min_dof", "", "instances with fewer residual dimensions are not checked for chi2/dof").Default(10).Min(1);
+  s.Double("chi2_per_redundancy", "", "warn when the solution's total chi2 over its redundancy (residual dimensions "
+           "minus estimated parameters) exceeds this: a wrong minimum, or noise models far too optimistic")
+      .Default(3.0).Min(0, false);
   s.Double("budget_fraction", "", "warn when more than this fraction of budgeted (fixed-lag) updates end without convergence")
       .Default(0.5).Min(0).Max(1);
   return s;
@@ -35,7 +38,8 @@ SolutionHealth::SolutionHealth(const Params& l, const std::vector<BodyConfig>& b
       chi2_low_(l.Vector("chi2_per_dof")[0]),
       chi2_high_(l.Vector("chi2_per_dof")[1]),
       min_dof_(l.Int("min_dof")),
-      budget_fraction_(l.Double("budget_fraction")) {
+      budget_fraction_(l.Double("budget_fraction")),
+      max_chi2_per_redundancy_(l.Double("chi2_per_redundancy")) {
   for (const auto& b : bodies) {
     ba_sigma_.push_back(b.prior.Vector3("accel_bias"));
     bg_sigma_.push_back(b.prior.Vector3("gyro_bias"));
@@ -161,6 +165,27 @@ void SolutionHealth::CheckInstances(const std::vector<InstanceStats>& instances)
       Add(HealthFinding::kWarning, "chi2_per_dof", s.name, os.str());
     }
   }
+}
+
+void SolutionHealth::CheckFit(const std::vector<InstanceStats>& instances, long parameters) {
+  double chi2 = 0;
+  long dof = 0;
+  for (const auto& s : instances) {
+    chi2 += s.chi2;
+    dof += s.dof;
+  }
+  redundancy_ = dof - parameters;
+  if (redundancy_ < min_dof_) return;
+  chi2_per_redundancy_ = chi2 / static_cast<double>(redundancy_);
+  if (std::isfinite(chi2_per_redundancy_) && chi2_per_redundancy_ <= max_chi2_per_redundancy_) return;
+  char msg[500];
+  std::snprintf(msg, sizeof msg,
+                "the solution fits its measurements badly: total chi2 %.6g over a redundancy of %ld (%ld residual "
+                "dimensions, %ld estimated parameters) is %.3g, above %.3g (estimator.health.chi2_per_redundancy): "
+                "a wrong minimum (compare another start, e.g. bodies.<name>.initial.guess: truth on simulated data), "
+                "or noise models far too optimistic",
+                chi2, redundancy_, dof, parameters, chi2_per_redundancy_, max_chi2_per_redundancy_);
+  Add(HealthFinding::kWarning, "fit", "solution", msg);
 }
 
 void SolutionHealth::CheckStartDependence(double cost_fixed_lag, double cost_predict) {

@@ -5,6 +5,7 @@
 // ends with its own exit status (docs/pipeline.md, "estimator.health").
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -40,6 +41,12 @@ class SolutionHealth {
   /// The newest state of every body.
   void CheckNewest(const Graph& g);
   void CheckInstances(const std::vector<InstanceStats>& instances);
+  /// The whole solution's fit: the chi2 of every instance summed, over the
+  /// redundancy (residual dimensions minus `parameters`, the estimated
+  /// tangent dimensions). Per-instance chi2/dof cannot see a wrong minimum:
+  /// a motion model has about as many residuals as the states it moves, so
+  /// its chi2/dof is near 0 at any solution. A warning above the limit.
+  void CheckFit(const std::vector<InstanceStats>& instances, long parameters);
   void CheckCovariance(const std::string& error);
   /// The batch's two starts (initialization.compare_predict): a warning when
   /// their solves end more than 1 % apart in cost (more than one minimum in reach).
@@ -51,6 +58,9 @@ class SolutionHealth {
   const std::vector<HealthFinding>& findings() const { return findings_; }
   long budget_hits() const { return budget_hits_; }
   long budgeted_solves() const { return budgeted_solves_; }
+  /// CheckFit's figures (redundancy 0 and NaN before it ran).
+  long redundancy() const { return redundancy_; }
+  double chi2_per_redundancy() const { return chi2_per_redundancy_; }
   /// "ok", "warnings" or "diverged".
   std::string Status() const;
 
@@ -62,6 +72,9 @@ class SolutionHealth {
   double chi2_low_, chi2_high_;
   long min_dof_;
   double budget_fraction_;
+  double max_chi2_per_redundancy_;
+  long redundancy_ = 0;
+  double chi2_per_redundancy_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<Eigen::Vector3d> ba_sigma_, bg_sigma_;
   std::vector<HealthFinding> findings_;
   std::map<std::pair<std::string, std::string>, std::size_t> index_;

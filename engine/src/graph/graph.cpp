@@ -23,6 +23,12 @@ StateRef Graph::AddState(int body, Time stamp, const NavState& guess) {
   return ref;
 }
 
+long Graph::TangentDimension() const {
+  long n = 0;
+  for (const auto& b : bodies_) n += static_cast<long>(b.states.size()) * (b.position_only ? 3 : NavState::kTangentDim);
+  return n;
+}
+
 int Graph::StateAtOrBefore(int body, Time t) const {
   const auto& s = bodies_.at(body).states;
   auto it = std::upper_bound(s.begin(), s.end(), t,

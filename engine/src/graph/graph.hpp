@@ -48,6 +48,9 @@ class Graph {
   void Set(const StateRef& s, const NavState& x) { Blocks(s).Set(x); }
   const std::vector<StateInfo>& States(int b) const { return bodies_.at(b).states; }
 
+  /// Tangent dimensions of every state (15 each; 3 for a position-only body).
+  long TangentDimension() const;
+
   /// Index of the last state of `body` with stamp <= t, or -1.
   int StateAtOrBefore(int body, Time t) const;
 

@@ -96,6 +96,8 @@ json HealthJson(const SolutionHealth& h) {
   j["findings"] = fs;
   j["budgeted_solves"] = h.budgeted_solves();
   j["budget_hits"] = h.budget_hits();
+  if (h.redundancy() > 0) j["redundancy"] = h.redundancy();
+  if (std::isfinite(h.chi2_per_redundancy())) j["chi2_per_redundancy"] = h.chi2_per_redundancy();
   return j;
 }
 

@@ -51,6 +51,9 @@ ParamSchema InitializationSchema() {
          "dead-reckoned by its motion model from the first")
       .Default("fixed_lag");
   s.Double("window_s", "s", "the pass's window").Default(10.0).Min(0, false).Max(3600);
+  s.Int("min_epochs", "", "the pass's window reaches back at least this many distinct measurement times (of "
+        "factors, not motion models), up to max_window_s; 0: window_s alone").Default(4).Min(0).Max(1000);
+  s.Double("max_window_s", "s", "the longest window min_epochs can stretch the pass's to").Default(60.0).Min(0, false).Max(3600);
   s.Double("every_s", "s", "data time between two updates of the pass; 0: at every new state").Default(1.0).Min(0).Max(3600);
   s.Int("max_iterations", "", "iterations of each update of the pass").Default(10).Min(1).Max(1000);
   s.Bool("compare_predict", "mode fixed_lag: also solve from the dead-reckoned start and go on from the start whose "
@@ -67,6 +70,11 @@ ParamSchema EstimatorSchema() {
       .Default("batch");
   s.Double("window_s", "s", "fixed_lag: states older than the newest by more than this are marginalised")
       .Default(3.0).Min(0, false).Max(3600);
+  s.Int("min_epochs", "", "fixed_lag: the window reaches back at least this many distinct measurement times (of "
+        "factors, not motion models), up to max_window_s: sparse fixes lengthen it; 0: window_s alone")
+      .Default(3).Min(0).Max(1000);
+  s.Double("max_window_s", "s", "fixed_lag: the longest window min_epochs can stretch window_s to (bounds the "
+           "update's cost when measurements stop)").Default(60.0).Min(0, false).Max(3600);
   s.Struct("update", UpdateSchema(), "fixed_lag: when the smoother updates, and its per-update budget");
   s.Struct("initialization", InitializationSchema(), "batch: where the final solve starts");
   s.Struct("solver", SolverSchema(), "Ceres solver options (the batch solves; the linear solver and tolerances of the updates)");
