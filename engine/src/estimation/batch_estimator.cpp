@@ -27,6 +27,7 @@ BatchEstimator::BatchEstimator(const Pipeline& pipeline)
     o.window_s = init.Double("window_s");
     o.min_epochs = static_cast<int>(init.Int("min_epochs"));
     o.max_window_s = init.Double("max_window_s");
+    o.function_tolerance = 0;  // the solver section's: the pass is unchanged by update.function_tolerance
     o.max_iterations = static_cast<int>(init.Int("max_iterations"));
     o.max_time_s = 0;
     o.covariance = false;

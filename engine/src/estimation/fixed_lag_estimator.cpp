@@ -20,6 +20,7 @@ FixedLagOptions FixedLagOptionsFrom(const Pipeline& pipeline, bool release) {
   o.max_iterations = static_cast<int>(u.Int("max_iterations"));
   o.max_time_s = u.Double("max_time_s");
   o.initial_trust_region_radius = u.Double("initial_trust_region_radius");
+  o.function_tolerance = u.Double("function_tolerance");
   o.covariance = est.Bool("covariance") && est.String("type") == "fixed_lag";
   o.release = release;
   return o;

@@ -14,7 +14,8 @@ FixedLagSmoother::FixedLagSmoother(const Params& solver, FixedLagOptions options
   solver_options_.max_iterations = options_.max_iterations;
   solver_options_.max_time_s = options_.max_time_s;
   solver_options_.initial_trust_region_radius = options_.initial_trust_region_radius;
-  solver_options_.function_tolerance = solver.Double("function_tolerance");
+  solver_options_.function_tolerance =
+      options_.function_tolerance > 0 ? options_.function_tolerance : solver.Double("function_tolerance");
   solver_options_.gradient_tolerance = solver.Double("gradient_tolerance");
   solver_options_.parameter_tolerance = solver.Double("parameter_tolerance");
 }

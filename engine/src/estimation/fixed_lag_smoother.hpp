@@ -34,6 +34,7 @@ struct FixedLagOptions {
   int max_iterations = 10;    ///< per update
   double max_time_s = 0.0;    ///< per update (0: no limit)
   double initial_trust_region_radius = 1e12;  ///< warm starts: nearly Gauss-Newton
+  double function_tolerance = 0;  ///< relative cost change that ends an update; 0: the solver section's
   bool covariance = false;    ///< joint covariance of the bodies' newest states after each update
   bool release = false;       ///< free a factor's cost once it is marginalised (long runs: flat memory)
   int gate_rounds = 2;        ///< solves per update when the gate changes the factor set

@@ -40,6 +40,9 @@ ParamSchema UpdateSchema() {
   s.Double("initial_trust_region_radius", "", "Levenberg-Marquardt's first trust region in an update: updates start "
            "from a warm estimate, so nearly Gauss-Newton steps (a small radius crawls on weakly observed directions)")
       .Default(1e12).Min(0, false);
+  s.Double("function_tolerance", "", "relative cost change that ends an update (the final solves' is "
+           "solver.function_tolerance): an update starts warm, and the last iterations to 1e-8 move the estimate "
+           "by far less than its sigma").Default(1e-6).Min(0, false);
   return s;
 }
 
