@@ -37,6 +37,7 @@ endfunction()
 kestrel_test(engine_tests
   engine/time_test.cpp
   engine/config_test.cpp
+  engine/config_bounds_test.cpp
   engine/params_validation_test.cpp
   engine/params_file_test.cpp
   engine/state_cost_test.cpp

@@ -18,8 +18,13 @@ CsvSource::CsvSource(const SourceSetup& setup) {
                               " fields, found " + std::to_string(columns.size()) + " column names");
     std::filesystem::path file = tp->String("file");
     if (file.is_relative()) file = dir / file;
-    if (!std::filesystem::exists(file))
+    std::error_code ec;
+    const auto status = std::filesystem::status(file, ec);
+    if (!std::filesystem::exists(status))
       tp->Fail("file", "file not found: " + file.lexically_normal().string());
+    // Not a FIFO or device: opening one blocks until a writer comes, or reads forever.
+    if (!std::filesystem::is_regular_file(status))
+      tp->Fail("file", "not a regular file (a directory, FIFO or device): " + file.lexically_normal().string());
     topics_.push_back({name, type, file.lexically_normal().string()});
     readers_.push_back(std::make_unique<TopicReader>(name, type, file.lexically_normal().string(), columns));
   }

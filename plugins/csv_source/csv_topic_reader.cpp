@@ -40,7 +40,7 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path,
     const bool nanos = h == "t_ns" || h == "time_ns" || h == "stamp_ns";
     if (!seconds && !nanos) continue;
     if (stamp_col_ >= 0)
-      Fail("two stamp columns (" + header_[stamp_col_] + " and " + h + "); keep one");
+      Fail("two stamp columns (" + Printable(header_[stamp_col_]) + " and " + Printable(h) + "); keep one");
     stamp_col_ = static_cast<int>(i);
     stamp_in_ns_ = nanos;
   }
@@ -61,7 +61,7 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path,
   }
   if (!missing.empty()) {
     std::string have;
-    for (const auto& h : header_) have += (have.empty() ? "" : ", ") + h;
+    for (const auto& h : header_) have += (have.empty() ? "" : ", ") + Printable(h);
     Fail("missing column(s) " + missing + " for type " + type_ + "; the header has: " + have);
   }
 }
@@ -71,13 +71,24 @@ void TopicReader::Fail(const std::string& what) const {
 }
 
 bool TopicReader::ReadLine(std::string* line) {
-  while (std::getline(in_, *line)) {
+  // Bounded: a row longer than kMaxLineBytes is an error naming its line, not
+  // a string as long as the file (a 1 GB row of commas ended in bad_alloc).
+  std::streambuf* sb = in_.rdbuf();
+  while (true) {
+    line->clear();
+    int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) return false;
     ++line_no_;
+    while (c != std::char_traits<char>::eof() && c != '\n') {
+      if (line->size() >= kMaxLineBytes)
+        Fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes: not a CSV row");
+      line->push_back(static_cast<char>(c));
+      c = sb->sbumpc();
+    }
     std::string t = Trim(*line);
     if (t.empty() || t[0] == '#') continue;
     return true;
   }
-  return false;
 }
 
 std::optional<Measurement> TopicReader::Next() {
@@ -98,11 +109,11 @@ std::optional<Measurement> TopicReader::Next() {
   std::optional<Time> stamp =
       stamp_in_ns_ ? ParseNanoseconds(f[stamp_col_]) : ParseSeconds(f[stamp_col_]);
   if (!stamp)
-    Fail("column " + header_[stamp_col_] + ": '" + f[stamp_col_] + "' is not a valid stamp (expected " +
+    Fail("column " + header_[stamp_col_] + ": '" + Printable(f[stamp_col_]) + "' is not a valid stamp (expected " +
          (stamp_in_ns_ ? "an integer number of nanoseconds" : "a number of seconds") +
          " within int64 nanoseconds, |t| <= 9223372036.854775807 s)");
   if (last_stamp_ && *stamp <= *last_stamp_)
-    Fail("stamp " + f[stamp_col_] + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
+    Fail("stamp " + Printable(f[stamp_col_]) + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
          " s): stamps must increase");
   m.stamp = *stamp;
   last_stamp_ = stamp;
@@ -112,8 +123,9 @@ std::optional<Measurement> TopicReader::Next() {
     char* end = nullptr;
     double v = std::strtod(s.c_str(), &end);
     if (s.empty() || end != s.c_str() + s.size())
-      Fail("column " + header_[value_cols_[k]] + ": '" + s + "' is not a number");
-    if (!std::isfinite(v)) Fail("column " + header_[value_cols_[k]] + ": value is " + s + " (NaN/Inf not allowed)");
+      Fail("column " + Printable(header_[value_cols_[k]]) + ": '" + Printable(s) + "' is not a number");
+    if (!std::isfinite(v))
+      Fail("column " + Printable(header_[value_cols_[k]]) + ": value is " + Printable(s) + " (NaN/Inf not allowed)");
     m.values[static_cast<Eigen::Index>(k)] = v;
   }
   if (label_col_ >= 0) m.label = f[label_col_];

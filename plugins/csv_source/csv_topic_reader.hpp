@@ -21,6 +21,9 @@ namespace kestrel::csv {
 
 class TopicReader {
  public:
+  /// The longest row read (bytes, without the newline).
+  static constexpr std::size_t kMaxLineBytes = 1 << 20;
+
   TopicReader(std::string topic, std::string type, std::string path,
               std::vector<std::string> columns);
   /// The next row as a measurement, or nullopt at the end of the file.

@@ -2,6 +2,10 @@
 // and a non-zero exit, all errors at once, before anything runs.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <filesystem>
+
 #include "test_support.hpp"
 
 namespace kestrel {
@@ -149,6 +153,38 @@ TEST_F(ConfigErrors, BadDataIsAnErrorWithFileAndLineAndKeepsWrittenOutputs) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find(dir_.File("data/pos.csv") + ":3: topic '/pos': column y: value is inf (NaN/Inf not allowed)"), std::string::npos) << r.output;
   EXPECT_EQ(test::ReadText(dir_.File("out/keep.txt")), "earlier results");
+}
+
+// Bad data files (issue 12): each is an error naming the file and line, never
+// a hang, bad_alloc or a message cut short.
+TEST_F(ConfigErrors, AFifoAsADataFileIsRefusedNotOpened) {
+  std::filesystem::remove(dir_.File("data/pos.csv"));
+  ASSERT_EQ(mkfifo(dir_.File("data/pos.csv").c_str(), 0600), 0);
+  test::WriteText(P(), Base() + "factors:\n  pos: {plugin: position_prior, body: uav, topic: /pos, sigma: 1}\n");
+  // (timeout: before, open() blocked forever)
+  auto r = test::RunCommand("timeout 60 " + std::string(KESTREL_BIN) + " run " + P() + " -o " + dir_.File("out"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("not a regular file (a directory, FIFO or device): " + dir_.File("data/pos.csv")),
+            std::string::npos) << r.output;
+}
+
+TEST_F(ConfigErrors, AnOverlongRowIsAnErrorWithItsLine) {
+  test::WriteText(dir_.File("data/pos.csv"), "t,x,y,z\n0,0,0,0\n" + std::string(3u << 20, ',') + "\n");
+  test::WriteText(P(), Base() + "factors:\n  pos: {plugin: position_prior, body: uav, topic: /pos, sigma: 1}\n");
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + P() + " -o " + dir_.File("out"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(dir_.File("data/pos.csv") + ":3: topic '/pos': line longer than 1048576 bytes: not a CSV row"),
+            std::string::npos) << r.output.substr(0, 2000);
+  EXPECT_EQ(r.output.find("internal error"), std::string::npos);
+}
+
+TEST_F(ConfigErrors, ANulByteInAValueIsShownNotCutShort) {
+  test::WriteText(dir_.File("data/pos.csv"), std::string("t,x,y,z\n0,0,0,0\n0.1,1,\0" "2,0\n", 27));
+  test::WriteText(P(), Base() + "factors:\n  pos: {plugin: position_prior, body: uav, topic: /pos, sigma: 1}\n");
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + P() + " -o " + dir_.File("out"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(dir_.File("data/pos.csv") + ":3: topic '/pos': column y: '\\x002' is not a number"),
+            std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -66,6 +66,11 @@ class PluginError : public Error {
   ~PluginError() override;
 };
 
+/// `text` as it may appear inside an error message: bytes below 0x20 (a NUL
+/// among them, which would end what()) and 0x7f as \xNN, and at most
+/// `max_bytes` of it, with the full size said when cut. For quoting input.
+std::string Printable(const std::string& text, std::size_t max_bytes = 80);
+
 /// Collects diagnostics so that all configuration errors are reported at once.
 class DiagnosticSink {
  public:

@@ -6,6 +6,7 @@
 #include <functional>
 #include <fstream>
 #include <set>
+#include <unordered_map>
 #include <sstream>
 
 namespace kestrel::config {
@@ -74,10 +75,23 @@ SourceLocation Loc(const std::string& file, const YAML::Mark& m) {
   return {file, m.line + 1, m.column + 1};
 }
 
+/// What one YAML document may expand to. A pipeline has hundreds of values;
+/// nested aliases (`b: [*a, *a, ...]`, each level ten times the one before)
+/// expand exponentially, and a file of a few hundred bytes took 52 s and 4 GB
+/// before bad_alloc.
+struct Budget {
+  long values_left = kMaxValues;
+};
+
 Node Convert(const YAML::Node& y, const std::string& file, DiagnosticSink& sink,
-             const std::string& path) {
+             const std::string& path, Budget& budget, int depth) {
   Node n;
   n.where = Loc(file, y.Mark());
+  if (--budget.values_left < 0)
+    throw ConfigError(n.where, path, "more than " + std::to_string(kMaxValues) +
+                                         " values in one file (nested YAML aliases?): a pipeline has hundreds");
+  if (depth > kMaxDepth)
+    throw ConfigError(n.where, path, "nested more than " + std::to_string(kMaxDepth) + " levels deep");
   switch (y.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -92,7 +106,7 @@ Node Convert(const YAML::Node& y, const std::string& file, DiagnosticSink& sink,
       n.kind = Node::Kind::kSequence;
       int i = 0;
       for (const auto& item : y)
-        n.items.push_back(Convert(item, file, sink, path + "[" + std::to_string(i++) + "]"));
+        n.items.push_back(Convert(item, file, sink, path + "[" + std::to_string(i++) + "]", budget, depth + 1));
       break;
     }
     case YAML::NodeType::Map: {
@@ -110,7 +124,7 @@ Node Convert(const YAML::Node& y, const std::string& file, DiagnosticSink& sink,
           sink.Add(kw, child, "key given twice in the same mapping");
           continue;
         }
-        n.entries.push_back({key, kw, Convert(kv.second, file, sink, child)});
+        n.entries.push_back({key, kw, Convert(kv.second, file, sink, child, budget, depth + 1)});
       }
       break;
     }
@@ -128,7 +142,8 @@ Node ParseYaml(const std::string& text, const std::string& file) {
     throw ConfigError(Loc(file, e.mark), "", "invalid YAML: " + e.msg);
   }
   DiagnosticSink sink;
-  Node n = Convert(y, file, sink, "");
+  Budget budget;
+  Node n = Convert(y, file, sink, "", budget, 0);
   sink.ThrowIfAny();
   if (n.IsNull()) {
     n = Node::Map({file, 1, 1});
@@ -137,11 +152,26 @@ Node ParseYaml(const std::string& text, const std::string& file) {
 }
 
 Node LoadYamlFile(const std::string& path) {
+  // A regular file of bounded size: a FIFO blocked open() forever, /dev/zero
+  // grew memory until killed, and a directory read as an empty base.
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status)) throw ConfigError(SourceLocation{path}, "", "file not found");
+  if (fs::is_directory(status)) throw ConfigError(SourceLocation{path}, "", "is a directory, not a YAML file");
+  if (!fs::is_regular_file(status))
+    throw ConfigError(SourceLocation{path}, "", "not a regular file (a FIFO, socket or device): not a YAML file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes)
+    throw ConfigError(SourceLocation{path}, "", "larger than " + std::to_string(kMaxFileBytes >> 20) +
+                                                    " MiB (" + std::to_string(size) + " bytes): not a pipeline");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(SourceLocation{path}, "", "cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseYaml(ss.str(), path);
+  std::string text(kMaxFileBytes + 1, '\0');  // bounded even if the file grows meanwhile
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes)
+    throw ConfigError(SourceLocation{path}, "", "larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB: not a pipeline");
+  return ParseYaml(text, path);
 }
 
 void DeepMerge(Node& base, const Node& overlay) {
@@ -149,18 +179,39 @@ void DeepMerge(Node& base, const Node& overlay) {
     base = overlay;
     return;
   }
+  // Keys looked up through an index, not by a scan per key: merging 4e4 keys
+  // took 7.1 s with the scan (quadratic), 1e6 minutes.
+  std::unordered_map<std::string, std::size_t> at;
+  at.reserve(base.entries.size());
+  for (std::size_t i = 0; i < base.entries.size(); ++i) at.emplace(base.entries[i].key, i);
+  std::vector<char> erased(base.entries.size(), 0);
   for (const auto& e : overlay.entries) {
+    auto it = at.find(e.key);
     if (e.value.IsNull()) {
-      base.Erase(e.key);
+      if (it != at.end()) erased[it->second] = 1;
       continue;
     }
-    Node* existing = base.Find(e.key);
-    if (existing && existing->IsMap() && e.value.IsMap()) {
-      DeepMerge(*existing, e.value);
+    if (it == at.end()) {
+      at.emplace(e.key, base.entries.size());
+      base.entries.push_back({e.key, e.key_where.Known() ? e.key_where : e.value.where, e.value});
+      erased.push_back(0);
+      continue;
+    }
+    Node::Entry& existing = base.entries[it->second];
+    if (existing.value.IsMap() && e.value.IsMap()) {
+      DeepMerge(existing.value, e.value);
     } else {
-      base.Set(e.key, e.value, e.key_where);
+      existing.value = e.value;
+      if (e.key_where.Known()) existing.key_where = e.key_where;
     }
   }
+  std::size_t keep = 0;
+  for (std::size_t i = 0; i < base.entries.size(); ++i)
+    if (!erased[i]) {
+      if (keep != i) base.entries[keep] = std::move(base.entries[i]);
+      ++keep;
+    }
+  base.entries.resize(keep);
 }
 
 namespace {
@@ -192,8 +243,12 @@ Node LoadRecursive(const std::string& path, std::vector<std::string>& stack) {
   Node merged = Node::Map(doc.where);
   for (const Node* b : bases) {
     std::string base_path = ResolvePath(b->scalar, b->where);
-    if (!fs::exists(base_path))
-      throw ConfigError(b->where, "extends", "file not found: " + base_path);
+    std::error_code ec;
+    const auto status = fs::status(base_path, ec);
+    if (!fs::exists(status)) throw ConfigError(b->where, "extends", "file not found: " + base_path);
+    if (!fs::is_regular_file(status))
+      throw ConfigError(b->where, "extends",
+                        (fs::is_directory(status) ? "a directory, not a YAML file: " : "not a regular file (a FIFO or device): ") + base_path);
     Node base = LoadRecursive(base_path, stack);
     DeepMerge(merged, base);
   }

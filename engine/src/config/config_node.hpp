@@ -3,6 +3,7 @@
 // yaml-cpp is used only to parse; it never leaves engine/src/config.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,11 +47,19 @@ struct Node::Entry {
   Node value;
 };
 
+/// Bounds of one YAML file (docs/pipeline.md, section 9): what a pipeline may
+/// be, far above what any pipeline is, so that no file can exhaust the machine.
+constexpr long kMaxValues = 100000;            ///< values after expanding aliases
+constexpr int kMaxDepth = 64;                   ///< nesting of mappings and lists
+constexpr std::size_t kMaxFileBytes = 8u << 20;  ///< 8 MiB
+
 /// Parses YAML text; `file` names it in locations. Throws ConfigError on
-/// syntax errors and on a key given twice in one mapping.
+/// syntax errors, on a key given twice in one mapping, and past the bounds.
 Node ParseYaml(const std::string& text, const std::string& file);
 
-/// Reads and parses a file. Throws ConfigError when it cannot be read.
+/// Reads and parses a regular file of at most kMaxFileBytes. Throws
+/// ConfigError when it is missing, a directory, a FIFO or device, too large,
+/// or cannot be read.
 Node LoadYamlFile(const std::string& path);
 
 /// Deep merge: mappings merge key by key (recursively); any other value of

@@ -1,5 +1,7 @@
 #include "kestrel/error.hpp"
 
+#include <algorithm>
+
 namespace kestrel {
 namespace {
 std::string Join(const std::vector<Diagnostic>& ds) {
@@ -16,6 +18,24 @@ Error::~Error() = default;
 ConfigError::~ConfigError() = default;
 DataError::~DataError() = default;
 PluginError::~PluginError() = default;
+
+std::string Printable(const std::string& text, std::size_t max_bytes) {
+  std::string out;
+  const std::size_t n = std::min(text.size(), max_bytes);
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (n < text.size()) out += "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
 
 std::string SourceLocation::ToString() const {
   if (file.empty()) return "<unknown>";
