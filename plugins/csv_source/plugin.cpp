@@ -19,7 +19,9 @@ kestrel::PluginDescriptor Describe() {
   Other columns are ignored.
 - Blank lines and lines starting with `#` are skipped.
 - Errors name the file and line: stamps that do not increase, NaN or Inf, short or long
-  rows, text where a number belongs, an empty file, missing columns.
+  rows, rows over 1 MiB (1,048,576 bytes), text where a number belongs (shown with control
+  bytes as `\xNN`), an empty file, missing columns, a file that is not a regular file (a
+  directory, FIFO or device: a FIFO would block the run).
 
 Streams are merged in time order (k-way merge, one row of look-ahead per file), so files of
 any length are read in constant memory.)";

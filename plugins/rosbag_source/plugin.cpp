@@ -68,7 +68,14 @@ same index is in each measurement's origin, `<file>:<topic>#<index>`): a missing
 that is not a bag or is truncated or unindexed (rosbag's message is included), a configured
 topic not in the bag (the bag's topics, types and message counts are listed), an unsupported
 ROS type or Kestrel type, a message definition (md5sum) other than this build's, NaN or Inf in
-a value or covariance, a message that does not decode, a configured topic with no messages.)";
+a value or covariance, a message that does not decode, a configured topic with no messages.
+
+**Damaged bags.** librosbag trusts its input: corrupted bytes crashed it (a SEGV in
+`Bag::readHeaderFromBuffer`, a heap overflow in `ros::Header::parse` under `Bag::open`). Before
+opening a bag, the source therefore reads every message of it once in a child process (`fork`):
+a crash there, or a message that claims more bytes than the whole file, is an error naming the
+file ('a corrupt ROS bag: reading it crashes librosbag (signal 11, ...)'). It costs one more
+read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
   std::vector<std::string> types;
   for (const auto& t : kestrel::MeasurementTypes()) types.push_back(t.name);
   std::vector<std::string> fields;

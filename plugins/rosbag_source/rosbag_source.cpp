@@ -3,8 +3,14 @@
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/view.h>
+#include <ros/serialization.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <queue>
@@ -21,6 +27,63 @@ std::string Join(const std::vector<std::string>& v, const std::string& sep = ", 
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
   return s;
+}
+
+/// Reads every message of the bag in a child process before the source
+/// opens it: librosbag trusts its input, and corrupted bytes crashed it (a
+/// SEGV in Bag::readHeaderFromBuffer, a heap overflow in ros::Header::parse
+/// under Bag::open). In a child, a crash is an error naming the file. An
+/// exception in the child is left to the source's own open and reads, which
+/// report it with their context.
+void ProbeBag(const std::string& path) {
+  int fds[2];
+  if (pipe(fds) != 0) return;  // cannot probe: the source reads as before
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return;
+  }
+  if (pid == 0) {  // the child: no destructors, no atexit handlers, no stdio flush (_exit)
+    close(fds[0]);
+    int code = 0;
+    std::error_code ec;
+    const auto file_bytes = std::filesystem::file_size(path, ec);
+    try {
+      rosbag::Bag bag;
+      bag.open(path, rosbag::bagmode::Read);
+      rosbag::View view(bag);
+      std::vector<std::uint8_t> buf;
+      for (const rosbag::MessageInstance& m : view) {
+        if (!ec && m.size() > file_bytes) _exit(4);  // a damaged length: no message is larger than its bag
+        buf.resize(m.size());
+        ros::serialization::OStream out(buf.data(), static_cast<std::uint32_t>(buf.size()));
+        m.write(out);
+      }
+    } catch (...) {
+      code = 2;
+    }
+    const char ok = code == 0 ? 'y' : 'e';
+    if (write(fds[1], &ok, 1) < 0) code = 3;
+    _exit(code);
+  }
+  close(fds[1]);
+  char answer = 0;
+  while (read(fds[0], &answer, 1) < 0 && errno == EINTR) {
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw DataError(path + ": a corrupt ROS bag: reading it crashes librosbag (signal " +
+                    std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) +
+                    " in a check process); its bytes are damaged");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 4)
+    throw DataError(path + ": a corrupt ROS bag: a message claims more bytes than the whole file; its bytes are damaged");
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 2)
+    throw DataError(path + ": a corrupt ROS bag: reading it fails in librosbag (exit status " +
+                    std::to_string(WEXITSTATUS(status)) + " of a check process); its bytes are damaged");
 }
 
 std::string StripSlash(const std::string& s) { return !s.empty() && s[0] == '/' ? s.substr(1) : s; }
@@ -162,6 +225,7 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) p.Fail("file", "file not found: " + I.path);
   if (!std::filesystem::is_regular_file(file, ec)) p.Fail("file", "not a file: " + I.path);
+  ProbeBag(I.path);
   try {
     I.bag.open(I.path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {
