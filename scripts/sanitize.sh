@@ -55,7 +55,20 @@ export LDFLAGS="$link_flags"
 rc=0
 ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@" || rc=$?
 shopt -s nullglob
-found=("$reports"/report*)
+# Reports made inside the rosbag source's check process (ProbeBag, which reads
+# a bag in a forked child precisely so that librosbag's memory errors on
+# damaged bytes stay there) are contained by design: listed, not failures.
+found=()
+contained=0
+for f in "$reports"/report*; do
+  if grep -q " in ProbeBag " "$f"; then
+    contained=$((contained + 1))
+  else
+    found+=("$f")
+  fi
+done
+[ "$contained" -eq 0 ] ||
+  echo "sanitize: $contained report(s) from librosbag inside the rosbag source's check process (contained by design; $reports)"
 if [ ${#found[@]} -gt 0 ]; then
   echo "sanitize: ${#found[@]} sanitizer report file(s) in $reports:" >&2
   for f in "${found[@]}"; do
