@@ -248,39 +248,73 @@ Eigen::MatrixXd FullInformation(Graph& g) {
   return H;
 }
 
-TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) {
-  constexpr int kStates = 40;
-  constexpr double kDt = 0.1;
-  std::mt19937 rng(11);
-  std::normal_distribution<double> noise(0, 1);
-  // The same factors for both graphs (added in time order for the smoother).
+/// A linear-Gaussian chain of 40 states 0.1 s apart: a prior on the first,
+/// a ChainFactor between neighbours and a position fix on every third state.
+/// The same factors go into the fixed-lag graph (in time order) and the batch.
+struct Chain {
+  static constexpr int kStates = 40;
+  static constexpr double kDt = 0.1;
   struct Made {
     std::vector<int> states;
     std::shared_ptr<StateResidual> r;
+    bool fix = false;
   };
   std::vector<Made> factors;
-  NavState::Tangent prior_sigma;
-  prior_sigma << 0.01, 0.01, 0.01, 0.5, 0.5, 0.5, 0.3, 0.3, 0.3, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
-  factors.push_back({{0}, std::make_shared<StatePrior>(NavState(), prior_sigma)});
-  std::vector<std::vector<int>> by_state(kStates);  // factor indices per newest state
-  by_state[0].push_back(0);
-  for (int i = 0; i < kStates; ++i) {
-    if (i > 0) {
-      by_state[i].push_back(static_cast<int>(factors.size()));
-      factors.push_back({{i - 1, i}, std::make_shared<ChainFactor>(kDt)});
-    }
-    if (i % 3 == 0) {  // a fix on every third state
-      Eigen::Vector3d z(0.5 * i * kDt + 0.1 * noise(rng), 0.1 * noise(rng), 1 + 0.1 * noise(rng));
-      by_state[i].push_back(static_cast<int>(factors.size()));
-      factors.push_back({{i}, std::make_shared<PositionFix>(z, 0.1)});
+  std::vector<std::vector<int>> by_state;  ///< factor indices per newest state
+
+  explicit Chain(unsigned seed) : by_state(kStates) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0, 1);
+    NavState::Tangent prior_sigma;
+    prior_sigma << 0.01, 0.01, 0.01, 0.5, 0.5, 0.5, 0.3, 0.3, 0.3, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
+    factors.push_back({{0}, std::make_shared<StatePrior>(NavState(), prior_sigma)});
+    by_state[0].push_back(0);
+    for (int i = 0; i < kStates; ++i) {
+      if (i > 0) {
+        by_state[i].push_back(static_cast<int>(factors.size()));
+        factors.push_back({{i - 1, i}, std::make_shared<ChainFactor>(kDt)});
+      }
+      if (i % 3 == 0) {
+        Eigen::Vector3d z(0.5 * i * kDt + 0.1 * noise(rng), 0.1 * noise(rng), 1 + 0.1 * noise(rng));
+        by_state[i].push_back(static_cast<int>(factors.size()));
+        factors.push_back({{i}, std::make_shared<PositionFix>(z, 0.1), true});
+      }
     }
   }
-  auto add = [&](Graph& g, int k) {
+  /// Adds factor k to g: instance 1 for fixes (0 otherwise), stamped at its newest state.
+  void Add(Graph& g, int k) const {
     GraphFactor gf;
     gf.cost = std::make_unique<StateCost>(factors[k].r, std::vector<StateCost::Slot>(factors[k].states.size()));
     for (int s : factors[k].states) gf.states.push_back({0, s});
+    gf.instance = factors[k].fix ? 1 : 0;
+    gf.stamp = FromSeconds(factors[k].states.back() * kDt);
     g.AddFactor(std::move(gf));
-  };
+  }
+  /// The batch over every factor: its newest state's estimate and marginal
+  /// must equal the fixed-lag smoother's (to 1e-9).
+  void ExpectNewestEqualsBatch(const Graph& fl, const FixedLagSmoother& smoother, const Params& solver) const {
+    Graph batch;
+    batch.AddBody("chain", false);
+    for (int i = 0; i < kStates; ++i) batch.AddState(0, FromSeconds(i * kDt), NavState());
+    for (std::size_t k = 0; k < factors.size(); ++k) Add(batch, static_cast<int>(k));
+    BatchSmoother bs(solver);
+    ASSERT_TRUE(bs.Solve(batch).usable);
+    const NavState a = fl.Get({0, kStates - 1});
+    const NavState b = batch.Get({0, kStates - 1});
+    EXPECT_LT((a.p_W - b.p_W).norm(), 1e-9);
+    EXPECT_LT((a.v_W - b.v_W).norm(), 1e-9);
+    EXPECT_LT(so3::Log(a.q_WB.conjugate() * b.q_WB).norm(), 1e-9);
+    const Eigen::MatrixXd P_batch = FullInformation(batch).inverse().bottomRightCorner(15, 15);
+    const Eigen::MatrixXd& P_fl = smoother.NewestCovariance();
+    ASSERT_EQ(P_fl.rows(), 15);
+    EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm()) << "fixed-lag\n" << P_fl.diagonal().transpose()
+                                                              << "\nbatch\n" << P_batch.diagonal().transpose();
+  }
+};
+
+TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) {
+  const Chain chain(11);
+  constexpr double kDt = Chain::kDt;
   Params solver = TightSolver();
   // Fixed lag: one update per state, window 1 s (10 states), a tight budget that converges.
   Graph fl;
@@ -290,32 +324,14 @@ TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) 
   o.max_iterations = 50;
   o.covariance = true;
   FixedLagSmoother smoother(solver, o);
-  for (int i = 0; i < kStates; ++i) {
+  for (int i = 0; i < Chain::kStates; ++i) {
     fl.AddState(0, FromSeconds(i * kDt), i == 0 ? NavState() : fl.Get({0, i - 1}));
-    for (int k : by_state[i]) add(fl, k);
+    for (int k : chain.by_state[i]) chain.Add(fl, k);
     SolveReport r = smoother.Update(fl, FromSeconds(i * kDt));
     ASSERT_TRUE(r.usable) << r.message;
   }
   EXPECT_GT(smoother.marginalized_states(), 25);
-  // Batch over everything.
-  Graph batch;
-  batch.AddBody("chain", false);
-  for (int i = 0; i < kStates; ++i) batch.AddState(0, FromSeconds(i * kDt), NavState());
-  for (std::size_t k = 0; k < factors.size(); ++k) add(batch, static_cast<int>(k));
-  BatchSmoother bs(solver);
-  ASSERT_TRUE(bs.Solve(batch).usable);
-  const NavState a = fl.Get({0, kStates - 1});
-  const NavState b = batch.Get({0, kStates - 1});
-  EXPECT_LT((a.p_W - b.p_W).norm(), 1e-9);
-  EXPECT_LT((a.v_W - b.v_W).norm(), 1e-9);
-  EXPECT_LT(so3::Log(a.q_WB.conjugate() * b.q_WB).norm(), 1e-9);
-  const Eigen::MatrixXd H = FullInformation(batch);
-  const Eigen::MatrixXd P = H.inverse();
-  const Eigen::MatrixXd P_batch = P.bottomRightCorner(15, 15);
-  const Eigen::MatrixXd& P_fl = smoother.NewestCovariance();
-  ASSERT_EQ(P_fl.rows(), 15);
-  EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm()) << "fixed-lag\n" << P_fl.diagonal().transpose()
-                                                            << "\nbatch\n" << P_batch.diagonal().transpose();
+  chain.ExpectNewestEqualsBatch(fl, smoother, solver);
 }
 
 // Sparse fixes stretch the window (FixedLagOptions::min_epochs): it reaches
@@ -324,41 +340,9 @@ TEST(FixedLagSmoother, NewestStateOfALinearGaussianChainEqualsTheBatchMarginal) 
 // estimate and marginal must still equal the batch's, and the window must be
 // exactly what the options say.
 TEST(FixedLagSmoother, AWindowStretchedOverThreeFixesStillEqualsTheBatchMarginal) {
-  constexpr int kStates = 40;
-  constexpr double kDt = 0.1;
-  std::mt19937 rng(5);
-  std::normal_distribution<double> noise(0, 1);
-  struct Made {
-    std::vector<int> states;
-    std::shared_ptr<StateResidual> r;
-    bool fix = false;
-  };
-  std::vector<Made> factors;
-  NavState::Tangent prior_sigma;
-  prior_sigma << 0.01, 0.01, 0.01, 0.5, 0.5, 0.5, 0.3, 0.3, 0.3, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2;
-  factors.push_back({{0}, std::make_shared<StatePrior>(NavState(), prior_sigma)});
-  std::vector<std::vector<int>> by_state(kStates);
-  by_state[0].push_back(0);
-  std::vector<double> fix_times;
-  for (int i = 0; i < kStates; ++i) {
-    if (i > 0) {
-      by_state[i].push_back(static_cast<int>(factors.size()));
-      factors.push_back({{i - 1, i}, std::make_shared<ChainFactor>(kDt)});
-    }
-    if (i % 3 == 0) {
-      Eigen::Vector3d z(0.5 * i * kDt + 0.1 * noise(rng), 0.1 * noise(rng), 1 + 0.1 * noise(rng));
-      by_state[i].push_back(static_cast<int>(factors.size()));
-      factors.push_back({{i}, std::make_shared<PositionFix>(z, 0.1), true});
-    }
-  }
-  auto add = [&](Graph& g, int k) {
-    GraphFactor gf;
-    gf.cost = std::make_unique<StateCost>(factors[k].r, std::vector<StateCost::Slot>(factors[k].states.size()));
-    for (int s : factors[k].states) gf.states.push_back({0, s});
-    gf.instance = factors[k].fix ? 1 : 0;
-    gf.stamp = FromSeconds(factors[k].states.back() * kDt);
-    g.AddFactor(std::move(gf));
-  };
+  const Chain chain(5);
+  constexpr int kStates = Chain::kStates;
+  constexpr double kDt = Chain::kDt;
   Params solver = TightSolver();
   Graph fl;
   fl.AddBody("chain", false);
@@ -373,9 +357,9 @@ TEST(FixedLagSmoother, AWindowStretchedOverThreeFixesStillEqualsTheBatchMarginal
   std::vector<double> fixes_seen;
   for (int i = 0; i < kStates; ++i) {
     fl.AddState(0, FromSeconds(i * kDt), i == 0 ? NavState() : fl.Get({0, i - 1}));
-    for (int k : by_state[i]) {
-      add(fl, k);
-      if (factors[k].fix) fixes_seen.push_back(i * kDt);
+    for (int k : chain.by_state[i]) {
+      chain.Add(fl, k);
+      if (chain.factors[k].fix) fixes_seen.push_back(i * kDt);
     }
     if (i % 4 != 3 && i != kStates - 1) continue;
     const Time t = FromSeconds(i * kDt);
@@ -383,7 +367,6 @@ TEST(FixedLagSmoother, AWindowStretchedOverThreeFixesStillEqualsTheBatchMarginal
     // newest fix, not past t - max_window_s (until three fixes: t - max_window_s).
     const double reach = fixes_seen.size() >= 3 ? fixes_seen[fixes_seen.size() - 3] : i * kDt - 2.0;
     const double expected = std::min(i * kDt - 0.15, std::max(reach, i * kDt - 2.0));
-    const int first_before = i - smoother.window_states() + 1;
     SolveReport r = smoother.Update(fl, t);
     ASSERT_TRUE(r.usable) << r.message;
     EXPECT_LE(std::llabs(static_cast<long long>(smoother.Cutoff(t) - FromSeconds(expected))), 2)  // ns rounding
@@ -391,24 +374,10 @@ TEST(FixedLagSmoother, AWindowStretchedOverThreeFixesStillEqualsTheBatchMarginal
     // Every state before the cutoff has left (one stamp at a time), the rest are in the window.
     int first_live = 0;
     while (first_live * kDt < expected - 1e-9) ++first_live;
-    EXPECT_EQ(smoother.window_states(), i - first_live + 1) << "update at state " << i << ", first live before "
-                                                            << first_before;
+    EXPECT_EQ(smoother.window_states(), i - first_live + 1) << "update at state " << i;
   }
   EXPECT_GT(smoother.marginalized_states(), 25);
-  Graph batch;
-  batch.AddBody("chain", false);
-  for (int i = 0; i < kStates; ++i) batch.AddState(0, FromSeconds(i * kDt), NavState());
-  for (std::size_t k = 0; k < factors.size(); ++k) add(batch, static_cast<int>(k));
-  BatchSmoother bs(solver);
-  ASSERT_TRUE(bs.Solve(batch).usable);
-  const NavState a = fl.Get({0, kStates - 1});
-  const NavState b = batch.Get({0, kStates - 1});
-  EXPECT_LT((a.p_W - b.p_W).norm(), 1e-9);
-  EXPECT_LT((a.v_W - b.v_W).norm(), 1e-9);
-  const Eigen::MatrixXd P_batch = FullInformation(batch).inverse().bottomRightCorner(15, 15);
-  const Eigen::MatrixXd& P_fl = smoother.NewestCovariance();
-  ASSERT_EQ(P_fl.rows(), 15);
-  EXPECT_LT((P_fl - P_batch).norm(), 1e-9 * P_batch.norm());
+  chain.ExpectNewestEqualsBatch(fl, smoother, solver);
 }
 
 // A body without a motion model has its newest state held (FixedLagOptions::
