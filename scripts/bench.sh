@@ -2,7 +2,7 @@
 # The benchmarks of docs/performance.md (issue 9), in one command; not part of
 # the test suite. Prints every command line it runs, then the tables.
 #
-#   scripts/bench.sh [--no-build] [--quick] [-o DIR] [--seed N]
+#   scripts/bench.sh [--no-build] [--quick | --long] [-o DIR] [--seed N]
 #
 #   1. micro: build/bin/kestrel_bench_preintegration (Google Benchmark): IMU
 #      preintegration per sample, with bias Jacobians and covariance, beside two
@@ -12,13 +12,14 @@
 #      configs/scenarios/uav_ugv.yaml --csv`: batch and fixed_lag at 1, 3, 10 s
 #      windows: wall time, x real time (data span / wall), per-update latency
 #      (summary.json), peak memory (/usr/bin/time -v maximum resident set size).
-#   3. scaling: the same at 150 s and 1500 s (`--set duration=1500`), fixed_lag
-#      (3 s) and batch.
+#   3. scaling: the same at 150 s and 1500 s (`--set duration=1500`), with
+#      --long also 15,000 s, fixed_lag (3 s) and batch.
 #   4. start-up: `kestrel validate` of the study pipeline (scans and loads every
 #      bundled plugin), repeated, beside `kestrel --version` (process start only).
 #
 # --no-build skips install-deps and the build (use the binaries in build/);
-# --quick skips the 1500 s runs (about 1.5 minutes instead of about 7).
+# --quick skips the 1500 s runs (about 1.5 minutes instead of about 7); --long
+# adds 15,000 s (about 30 minutes more, 1.4 GB of data, 7 GB of memory for the batch).
 # Results: DIR (default results/bench): results.md (the tables), runs/*/ (each
 # run's summary.json and /usr/bin/time output), micro.json.
 set -euo pipefail
@@ -27,14 +28,16 @@ build="${KESTREL_BUILD_DIR:-build}"
 out=results/bench
 seed=1
 quick=0
+long=0
 do_build=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
     --quick) quick=1 ;;
+    --long) long=1 ;;
     -o) out="$2"; shift ;;
     --seed) seed="$2"; shift ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "bench: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -72,6 +75,7 @@ fi
 # ---- data ---------------------------------------------------------------------
 durations=(150)
 [ "$quick" -eq 1 ] || durations+=(1500)
+[ "$quick" -eq 1 ] || [ "$long" -eq 0 ] || durations+=(15000)
 for d in "${durations[@]}"; do
   dir="$out/data_${d}s_seed$seed"
   if [ ! -f "$dir/simulation.json" ] || ! grep -q "\"duration_s\": $d," "$dir/simulation.json"; then
@@ -106,10 +110,11 @@ run batch_predict_150 150 --set estimator.type=batch --set estimator.initializat
 for w in 1 3 10; do
   run "fixed_lag_w${w}_150" 150 --set estimator.type=fixed_lag --set estimator.window_s=$w
 done
-if [ "$quick" -eq 0 ]; then
-  run fixed_lag_w3_1500 1500 --set estimator.type=fixed_lag --set estimator.window_s=3
-  run batch_1500 1500 --set estimator.type=batch
-fi
+for d in "${durations[@]}"; do
+  [ "$d" -eq 150 ] && continue
+  run "fixed_lag_w3_$d" "$d" --set estimator.type=fixed_lag --set estimator.window_s=3
+  run "batch_$d" "$d" --set estimator.type=batch
+done
 
 # ---- 4. start-up --------------------------------------------------------------
 startup_cmd=("$kestrel" validate configs/study/uav_ugv.yaml "${all_factors[@]}"
@@ -203,25 +208,33 @@ if b and b["init"] is not None:
              f"{p['read']:.2f} s, {p['span']/p['read']:.0f}x real time.")
     emit()
 
-if not quick and "fixed_lag_w3_1500" in runs:
-    emit("## Scaling: 150 s -> 1500 s (ratio 1500 s / 150 s; flat = 1.00)")
+longer = [d for d in (1500, 15000) if f"fixed_lag_w3_{d}" in runs]
+if longer:
+    ds = [150] + longer
+    emit("## Scaling: " + " -> ".join(f"{d} s" for d in ds) + " (ratios to 150 s; flat = 1.00)")
     emit()
-    emit("| estimator | quantity | 150 s | 1500 s | ratio |")
-    emit("|---|---|---|---|---|")
-    a, c = runs["fixed_lag_w3_150"], runs["fixed_lag_w3_1500"]
-    for q in ("median", "p99", "max"):
-        emit(f"| fixed_lag 3 s | latency {q} ms | {a['lat'][q]:.2f} | {c['lat'][q]:.2f} | {c['lat'][q]/a['lat'][q]:.2f} |")
-    emit(f"| fixed_lag 3 s | peak RSS MiB | {a['rss']:.0f} | {c['rss']:.0f} | {c['rss']/a['rss']:.2f} |")
-    emit(f"| fixed_lag 3 s | wall s | {a['wall']:.2f} | {c['wall']:.2f} | {c['wall']/a['wall']:.2f} |")
-    a, c = runs["batch_150"], runs["batch_1500"]
-    emit(f"| batch | wall s | {a['wall']:.2f} | {c['wall']:.2f} | {c['wall']/a['wall']:.2f} |")
-    emit(f"| batch | peak RSS MiB | {a['rss']:.0f} | {c['rss']:.0f} | {c['rss']/a['rss']:.2f} |")
+    emit("| estimator | quantity | " + " | ".join(f"{d} s" for d in ds) + " | " +
+         " | ".join(f"ratio {d} / 150" for d in longer) + " |")
+    emit("|---|---|" + "---|" * (len(ds) + len(longer)))
+    def row(label, key, get, fmt):
+        rs = [runs[key(d)] for d in ds]
+        vals = [get(r) for r in rs]
+        emit(f"| {label} | " + " | ".join(fmt.format(v) for v in vals) + " | " +
+             " | ".join(f"{v / vals[0]:.2f}" for v in vals[1:]) + " |")
+    fl = lambda d: f"fixed_lag_w3_{d}"
+    ba = lambda d: f"batch_{d}"
+    for qn in ("median", "p99", "max"):
+        row(f"fixed_lag 3 s | latency {qn} ms", fl, lambda r, qn=qn: r["lat"][qn], "{:.2f}")
+    row("fixed_lag 3 s | peak RSS MiB", fl, lambda r: r["rss"], "{:.1f}")
+    row("fixed_lag 3 s | wall s", fl, lambda r: r["wall"], "{:.2f}")
+    row("batch | wall s", ba, lambda r: r["wall"], "{:.2f}")
+    row("batch | peak RSS MiB", ba, lambda r: r["rss"], "{:.0f}")
     emit()
-    emit("What the simulator produced (simulation.json; past 150 s the flight pattern is not repeated):")
+    emit("What the simulator produced (simulation.json; past 150 s the flight pattern repeats every 150 s):")
     emit()
     emit("| data | IMU samples | LiDAR detections | LiDAR visible fraction | longest LiDAR gap s | hover reports on |")
     emit("|---|---|---|---|---|---|")
-    for d in (150, 1500):
+    for d in ds:
         sim = json.load(open(os.path.join(out, f"data_{d}s_seed{seed}", "simulation.json")))
         st, sv = sim["streams"], sim.get("facts", {})
         emit(f"| {d} s | {st['uav_imu']['samples']} | {st['lidar']['samples']} | "

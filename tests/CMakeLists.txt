@@ -44,6 +44,8 @@ kestrel_test(engine_tests
   engine/fixed_lag_test.cpp
   engine/plugin_loading_test.cpp
   engine/truth_metrics_test.cpp
+  engine/trajectory_archive_test.cpp
+  engine/latency_histogram_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.

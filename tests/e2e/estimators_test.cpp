@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
+
 #include "test_support.hpp"
 
 namespace kestrel {
@@ -102,6 +105,63 @@ TEST_F(Estimators, EstimatorSettingsAreValidated) {
   EXPECT_NE(r.output.find("estimator.type"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("estimator.window_s"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("estimator.update.max_iterations"), std::string::npos) << r.output;
+}
+
+namespace {
+long Lines(const std::string& text) { return std::count(text.begin(), text.end(), '\n'); }
+bool HasPendingFile(const std::string& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  return false;
+}
+}  // namespace
+
+TEST_F(Estimators, FixedLagHoldsOnlyItsWindowAndStreamsEveryStateToTheOutputs) {
+  auto fl = Run("fl_window", "--set estimator.type=fixed_lag --set estimator.window_s=1");
+  ASSERT_EQ(fl.exit_code, 0) << fl.output;
+  auto batch = Run("batch_window", "");
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  const json f = Summary("fl_window"), b = Summary("batch_window");
+  // The marginalised states left the graph: at most the window (1 s at 10 Hz,
+  // stretched over the last three position fixes at 1 Hz) is held at once.
+  const long peak = f["estimator"]["graph"]["peak_states"];
+  EXPECT_GT(peak, 10);
+  EXPECT_LT(peak, 60) << f["estimator"].dump(2);
+  EXPECT_LT(long(f["estimator"]["graph"]["peak_factors"]), 600);
+  // ... and every one of the 601 states reached the outputs, in order.
+  EXPECT_EQ(int(f["bodies"]["uav"]["states"]), 601);
+  const std::string tum = test::ReadText(dir_->File("fl_window") + "/trajectory_uav.tum");
+  EXPECT_EQ(Lines(tum), 601);
+  EXPECT_EQ(Lines(test::ReadText(dir_->File("fl_window") + "/states_uav.csv")), 602);  // with its header
+  EXPECT_EQ(int(f["bodies"]["uav"]["metrics"]["samples"]), int(b["bodies"]["uav"]["metrics"]["samples"]));
+  EXPECT_FALSE(HasPendingFile(dir_->File("fl_window")));
+  // The batch holds every state until its final solve.
+  EXPECT_EQ(long(b["estimator"]["graph"]["peak_states"]), 601);
+}
+
+TEST_F(Estimators, ARunThatFailsMidwayLeavesThePreviousOutputsAndNoPendingFiles) {
+  const std::string out = dir_->File("fails_midway");
+  auto good = Run("fails_midway", "--set estimator.type=fixed_lag");
+  ASSERT_EQ(good.exit_code, 0) << good.output;
+  const std::string before = test::ReadText(out + "/trajectory_uav.tum");
+  // The same data with a broken IMU row 30 s in (the data start at 100 s):
+  // the run streams its first 30 s of states, then fails.
+  const std::string bad = dir_->File("bad_data");
+  std::filesystem::create_directories(bad);
+  for (const auto& e : std::filesystem::directory_iterator(dir_->File("data")))
+    std::filesystem::copy_file(e.path(), bad + "/" + e.path().filename().string());
+  std::string imu = test::ReadText(bad + "/imu.csv");
+  const std::size_t at = imu.find("\n130.000000000,");
+  ASSERT_NE(at, std::string::npos);
+  imu.insert(at + 1, "129.999000000,not-a-number,0,0,0,0,0\n");
+  test::WriteText(bad + "/imu.csv", imu);
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + KESTREL_SOURCE_DIR +
+                            "/examples/figure8/pipeline.yaml -q --set data.dir=" + bad +
+                            " --set estimator.type=fixed_lag -o " + out);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("imu.csv"), std::string::npos) << r.output;
+  EXPECT_EQ(test::ReadText(out + "/trajectory_uav.tum"), before);
+  EXPECT_FALSE(HasPendingFile(out));
 }
 
 }  // namespace

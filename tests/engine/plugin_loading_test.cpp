@@ -48,7 +48,7 @@ TEST(PluginRegistry, RefusesAnotherApiVersionWithBothVersionsAndTheFile) {
   std::string e = ErrorOf({kRoot + "/bad_version"});
   EXPECT_NE(e.find("test_bad_version.so"), std::string::npos) << e;
   EXPECT_NE(e.find("built for API 99"), std::string::npos) << e;
-  EXPECT_NE(e.find("supports API 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("supports API " + std::to_string(kPluginApiVersion)), std::string::npos) << e;
 }
 
 TEST(PluginRegistry, RefusesALibraryThatIsNotAPlugin) {

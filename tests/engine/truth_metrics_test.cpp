@@ -3,26 +3,18 @@
 #include "evaluation/trajectory_metrics.hpp"
 #include "kestrel/error.hpp"
 #include "kestrel/so3.hpp"
+#include "truth_pose.hpp"
 
 namespace kestrel {
 namespace {
 
-Measurement Pose(Time t, Eigen::Vector3d p, Eigen::Quaterniond q) {
-  Measurement m;
-  m.stamp = t;
-  m.topic = "/truth";
-  m.type = "pose";
-  m.values.resize(7);
-  m.values << p, q.x(), q.y(), q.z(), q.w();
-  m.origin = "test";
-  return m;
-}
+using test::TruthPose;
 
 TEST(TruthTrack, InterpolatesPositionAttitudeAndVelocity) {
   TruthTrack t;
   for (int k = 0; k <= 10; ++k) {
     double s = 0.1 * k;
-    t.Add(Pose(FromSeconds(s), Eigen::Vector3d(2 * s, 0, 1), Eigen::Quaterniond(so3::Exp(Eigen::Vector3d(0, 0, s)))));
+    t.Add(TruthPose(FromSeconds(s), Eigen::Vector3d(2 * s, 0, 1), Eigen::Quaterniond(so3::Exp(Eigen::Vector3d(0, 0, s)))));
   }
   auto x = t.At(FromSeconds(0.55));
   ASSERT_TRUE(x);
@@ -35,16 +27,16 @@ TEST(TruthTrack, InterpolatesPositionAttitudeAndVelocity) {
 
 TEST(TruthTrack, RejectsBadPoses) {
   TruthTrack t;
-  t.Add(Pose(10, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
-  EXPECT_THROW(t.Add(Pose(10, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity())), DataError);
-  Measurement bad = Pose(20, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  t.Add(TruthPose(10, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
+  EXPECT_THROW(t.Add(TruthPose(10, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity())), DataError);
+  Measurement bad = TruthPose(20, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
   bad.values[6] = 2.0;
   EXPECT_THROW(t.Add(bad), DataError);
 }
 
 TEST(TrajectoryMetrics, ClosedFormRmsAndMax) {
   TruthTrack t;
-  for (int k = 0; k <= 4; ++k) t.Add(Pose(FromSeconds(k), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
+  for (int k = 0; k <= 4; ++k) t.Add(TruthPose(FromSeconds(k), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
   std::vector<EstimatedState> est;
   const double ex[] = {1, -1, 1, -1, 3};
   for (int k = 0; k <= 4; ++k) {

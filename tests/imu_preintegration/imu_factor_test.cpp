@@ -298,13 +298,13 @@ class FakeContext final : public FactorContext {
   }
   void Skip(const Measurement&, const std::string& reason) override { skipped.push_back(reason); }
   NavState Estimate(const StateRef& s) const override { return estimates.at(s.index); }
-  const std::vector<StateInfo>& States(int) const override { return state_list; }
+  const StateList& States(int) const override { return state_list; }
   int BodyId(const std::string&) const override { return 0; }
 
   std::vector<Added> added;
   std::vector<std::string> skipped;
   std::map<int, NavState> estimates;
-  std::vector<StateInfo> state_list;
+  StateList state_list;
 };
 
 Measurement ImuMeasurement(Time stamp, const Vector3d& a, const Vector3d& w) {

@@ -1,8 +1,10 @@
 // What the engine offers a plugin while it turns measurements into factors.
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,42 @@ struct StateRef {
 struct StateInfo {
   StateRef ref;
   Time stamp = 0;
+};
+
+/// The states of a body, in time order, indexed by StateRef::index. size() is
+/// the number created so far; the oldest may have left the graph (the
+/// fixed-lag estimator hands marginalised states to the outputs and forgets
+/// them, so that memory stays flat on long runs): those before first() are
+/// gone, and iteration (begin/end, front) covers the states from first() on.
+class StateList {
+ public:
+  std::size_t size() const { return first_ + items_.size(); }
+  /// Index of the oldest state still in the graph.
+  std::size_t first() const { return first_; }
+  /// No state in the graph.
+  bool empty() const { return items_.empty(); }
+  /// The state of index i (first() <= i < size()); throws std::out_of_range otherwise.
+  const StateInfo& operator[](std::size_t i) const {
+    if (i < first_ || i >= size())
+      throw std::out_of_range("state index " + std::to_string(i) + " outside [" + std::to_string(first_) + ", " +
+                              std::to_string(size()) + ")");
+    return items_[i - first_];
+  }
+  const StateInfo& front() const { return items_.front(); }
+  const StateInfo& back() const { return items_.back(); }
+  std::deque<StateInfo>::const_iterator begin() const { return items_.begin(); }
+  std::deque<StateInfo>::const_iterator end() const { return items_.end(); }
+
+  void push_back(const StateInfo& s) { items_.push_back(s); }
+  /// The oldest state leaves.
+  void pop_front() {
+    items_.pop_front();
+    ++first_;
+  }
+
+ private:
+  std::deque<StateInfo> items_;
+  std::size_t first_ = 0;
 };
 
 /// Passed to plugins by the engine; valid only during the call it is passed to.
@@ -56,8 +94,9 @@ class FactorContext {
   /// result of the last incremental-initialisation solve; after a solve, the solution.
   virtual NavState Estimate(const StateRef& state) const = 0;
 
-  /// States of a body created so far, in time order.
-  virtual const std::vector<StateInfo>& States(int body) const = 0;
+  /// States of a body created so far, in time order (the oldest may have
+  /// left the graph: StateList::first()).
+  virtual const StateList& States(int body) const = 0;
 
   /// Id of a body by name, or -1.
   virtual int BodyId(const std::string& name) const = 0;

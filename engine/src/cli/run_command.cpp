@@ -53,6 +53,7 @@ int Run(const RunOptions& o) {
       if (ec) throw Error(resolved + ": cannot rename " + pending + " to it: " + ec.message());
     };
     if (!o.quiet) spdlog::info("running pipeline '{}' ({}), estimator {}", p.name, o.pipeline, p.estimator.String("type"));
+    session.StreamOutputsTo(dir);  // trajectories written as their states become final
     try {
       session.Run();
       files = WriteRunOutputs(session, dir);
@@ -69,11 +70,9 @@ int Run(const RunOptions& o) {
       long factors = 0;
       for (const auto& s : r.instances) factors += s.factors;
       if (r.estimator == "fixed_lag") {
-        std::vector<double> u = r.update_seconds;
-        std::sort(u.begin(), u.end());
+        const auto& u = r.update_seconds;
         spdlog::info("{} measurements, {} factors, {} fixed-lag updates (median {:.3f} ms, max {:.3f} ms), {:.2f} s",
-                     r.measurements, factors, u.size(), u.empty() ? 0.0 : 1e3 * u[u.size() / 2],
-                     u.empty() ? 0.0 : 1e3 * u.back(), r.wall_seconds);
+                     r.measurements, factors, u.count(), 1e3 * u.Quantile(0.5), 1e3 * u.max(), r.wall_seconds);
       } else {
         spdlog::info("{} measurements, {} factors, {} solve(s), final cost {:.6g}, {:.2f} s", r.measurements,
                      factors, r.solves.size(), r.solves.empty() ? 0.0 : r.solves.back().final_cost,

@@ -16,6 +16,7 @@
 #include "estimation/solution_health.hpp"
 #include "evaluation/truth_track.hpp"
 #include "graph/graph.hpp"
+#include "io/trajectory_archive.hpp"
 #include "kestrel/params.hpp"
 
 namespace kestrel {
@@ -41,6 +42,12 @@ class EstimatorHost {
   /// Exact-time predictors re-linearised at the current estimate.
   virtual void RefreshPredictors() = 0;
   virtual const TruthTrack& truth(int body) const = 0;
+  /// The values of the states before state_end[b] (per body) are final
+  /// (marginalised): they go to the outputs and leave the graph, with the
+  /// released factors before factor_end. Memory then stays flat on long runs.
+  virtual void Retire(const std::vector<int>& state_end, std::size_t factor_end) = 0;
+  /// A state of the body's real-time trajectory (as estimated while newest).
+  virtual void RecordRealtime(int body, RecordedState s) = 0;
   virtual InstanceStats& stats(int instance) = 0;
   virtual std::vector<InstanceStats>& all_stats() = 0;
   virtual RunReport& report() = 0;

@@ -77,12 +77,12 @@ void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   RunReport& rep = host.report();
-  rep.update_seconds.push_back(seconds);
+  rep.update_seconds.Add(seconds);
   SolutionHealth& health = host.health();
   health.CheckSolve("fixed-lag update at " + FormatSeconds(stamp) + " s", r, /*budgeted=*/true);
   health.CheckNewest(g);
   RecordNewest(host);
-  ScoreConsistency(host, false);
+  Retire(host);
   if (health.diverged()) {
     stopped_ = true;
     rep.stopped_early = true;
@@ -91,77 +91,42 @@ void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
 
 void FixedLagEstimator::RecordNewest(EstimatorHost& host) {
   Graph& g = host.graph();
-  RunReport& rep = host.report();
-  if (rep.realtime.size() < static_cast<std::size_t>(g.NumBodies())) {
-    rep.realtime.resize(g.NumBodies());
-    recorded_.resize(g.NumBodies(), 0);
-    scored_.resize(g.NumBodies(), 0);
-    pose_cov_.resize(g.NumBodies());
-  }
+  recorded_.resize(g.NumBodies(), 0);
   const Eigen::MatrixXd& P = smoother_.NewestCovariance();
   const auto& offsets = smoother_.NewestCovarianceOffsets();
   for (int b = 0; b < g.NumBodies(); ++b) {
     const auto& st = g.States(b);
     const int newest = smoother_.NewestEstimated(b);
     if (newest < 0 || newest < recorded_[b]) continue;
-    RealtimeState rs;
+    RecordedState rs;
     rs.stamp = st[newest].stamp;
     rs.x = g.Get(st[newest].ref);
-    if (covariance_ && P.size() > 0 && b < static_cast<int>(offsets.size()) && offsets[b] >= 0) {
-      const int o = offsets[b];
-      if (g.body(b).position_only) {
-        for (int i = 0; i < 3; ++i) rs.sigma[NavState::kP + i] = std::sqrt(std::max(0.0, P(o + i, o + i)));
-        rs.nees_dim = 3;
-      } else {
-        for (int i = 0; i < NavState::kTangentDim; ++i) rs.sigma[i] = std::sqrt(std::max(0.0, P(o + i, o + i)));
-        rs.nees_dim = 6;
+    if (covariance_) {
+      rs.sigma = NavState::Tangent::Constant(std::numeric_limits<double>::quiet_NaN());
+      if (P.size() > 0 && b < static_cast<int>(offsets.size()) && offsets[b] >= 0) {
+        const int o = offsets[b];
+        const int n = g.body(b).position_only ? 3 : NavState::kTangentDim;
+        for (int i = 0; i < n; ++i)
+          (*rs.sigma)[(n == 3 ? NavState::kP : 0) + i] = std::sqrt(std::max(0.0, P(o + i, o + i)));
+        // The pose block, for the NEES once the truth at this time has arrived.
+        rs.pose_cov = n == 3 ? Eigen::MatrixXd(P.block(o, o, 3, 3)) : Eigen::MatrixXd(P.block(o, o, 6, 6));
       }
-      // Keep the pose block for the NEES until the truth at this time has arrived.
-      pose_cov_[b].push_back(rs.nees_dim == 3 ? Eigen::MatrixXd(P.block(o, o, 3, 3))
-                                              : Eigen::MatrixXd(P.block(o, o, 6, 6)));
-    } else {
-      pose_cov_[b].push_back(Eigen::MatrixXd());
     }
-    rep.realtime[b].push_back(rs);
+    host.RecordRealtime(b, std::move(rs));
     recorded_[b] = newest + 1;
   }
 }
 
-void FixedLagEstimator::ScoreConsistency(EstimatorHost& host, bool final_pass) {
-  RunReport& rep = host.report();
-  for (std::size_t b = 0; b < rep.realtime.size(); ++b) {
-    const TruthTrack& truth = host.truth(static_cast<int>(b));
-    auto& rt = rep.realtime[b];
-    while (scored_[b] < rt.size()) {
-      RealtimeState& rs = rt[scored_[b]];
-      if (truth.empty()) break;
-      if (!final_pass && rs.stamp > truth.last()) break;  // its truth has not arrived yet
-      Eigen::MatrixXd P = std::move(pose_cov_[b].front());
-      pose_cov_[b].pop_front();
-      ++scored_[b];
-      if (P.size() == 0) continue;
-      auto xt = truth.At(rs.stamp);
-      if (!xt) continue;
-      Eigen::VectorXd e(rs.nees_dim);
-      if (rs.nees_dim == 3) {
-        e = xt->p_W - rs.x.p_W;
-      } else {
-        // R_true = R_est Exp(e_phi), p_true = p_est + e_p (the tangent the covariance is of).
-        e.head<3>() = so3::Log(rs.x.q_WB.conjugate() * xt->q_WB);
-        e.tail<3>() = xt->p_W - rs.x.p_W;
-      }
-      Eigen::LDLT<Eigen::MatrixXd> ldlt(P);
-      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) continue;
-      rs.nees = e.dot(ldlt.solve(e));
-    }
-  }
+void FixedLagEstimator::Retire(EstimatorHost& host) {
+  std::vector<int> end(host.graph().NumBodies());
+  for (int b = 0; b < host.graph().NumBodies(); ++b) end[b] = smoother_.FirstLive(b);
+  host.Retire(end, smoother_.NextFactor());
 }
 
 void FixedLagEstimator::Finish(EstimatorHost& host) {
   if (!stopped_ && pending_) Update(host, last_stamp_);
   const auto leave = CountLeaving(host);
   smoother_.Finish(host.graph(), leave);
-  ScoreConsistency(host, true);
   RunReport& rep = host.report();
   rep.marginalized_states = smoother_.marginalized_states();
   const auto& t = smoother_.timing();

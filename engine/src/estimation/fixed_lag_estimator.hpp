@@ -1,8 +1,8 @@
 // estimator: {type: fixed_lag}: online estimation. At each update (every new
 // state, or every update.period_s) the FixedLagSmoother solves the window
 // within its budget; the newest state of each body is recorded as estimated
-// then (the real-time trajectory); the graph keeps each state as it left the
-// window (the smoothed trajectory).
+// then (the real-time trajectory); each state that left the window goes to
+// the outputs as it left (the smoothed trajectory) and then leaves the graph.
 #pragma once
 
 #include <chrono>
@@ -36,8 +36,10 @@ class FixedLagEstimator final : public Estimator {
 
  private:
   void Update(EstimatorHost& host, Time stamp);
+  /// The newest state of each body, as estimated now, to the real-time trajectory.
   void RecordNewest(EstimatorHost& host);
-  void ScoreConsistency(EstimatorHost& host, bool final_pass);
+  /// The marginalised states leave the graph (to the outputs).
+  void Retire(EstimatorHost& host);
 
   FixedLagSmoother smoother_;
   Time period_ = 0;
@@ -48,8 +50,6 @@ class FixedLagEstimator final : public Estimator {
   bool stopped_ = false;
   double relinearize_seconds_ = 0;
   std::vector<int> recorded_;  ///< per body: states recorded as real-time
-  std::vector<std::size_t> scored_;  ///< per body: real-time states scored against truth
-  std::vector<std::deque<Eigen::MatrixXd>> pose_cov_;  ///< per body: covariances of the unscored ones
 };
 
 }  // namespace kestrel

@@ -59,13 +59,13 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
     registered_.resize(graph.NumBodies(), 0);
     held_.resize(graph.NumBodies(), -1);
   }
-  auto& factors = graph.factors();
-  for (; next_factor_ < factors.size(); ++next_factor_) {
-    GraphFactor& f = factors[next_factor_];
+  for (; next_factor_ < graph.NumFactors(); ++next_factor_) {
+    GraphFactor& f = graph.factor(next_factor_);
     bool late = false;
     for (const auto& s : f.states) late = late || IsMarginalized(s);
     if (late) {  // the engine checks before adding (fixed_lag); the batch's pass leaves them to the batch
       ++dropped_factors_;
+      if (options_.release) f.cost.reset();  // never used: its states may leave the graph
       continue;
     }
     for (const auto& s : f.states) RegisterState(graph, s);
@@ -95,10 +95,9 @@ SolveReport FixedLagSmoother::SolveWindow(Graph& graph) {
 
 bool FixedLagSmoother::Gate(Graph& graph) {
   bool changed = false;
-  auto& factors = graph.factors();
   std::vector<int> still_rejected;
   for (int i : rejected_live_) {  // re-admit what fits the new estimate
-    GraphFactor& f = factors[i];
+    GraphFactor& f = graph.factor(i);
     const double chi2 = graph.SquaredResidual(f);
     if (chi2 >= 0 && chi2 <= f.gate) {
       f.rejected = false;
@@ -114,7 +113,7 @@ bool FixedLagSmoother::Gate(Graph& graph) {
   rejected_live_ = std::move(still_rejected);
   std::set<int> reject;
   for (int i : fresh_) {
-    GraphFactor& f = factors[i];
+    GraphFactor& f = graph.factor(i);
     const double chi2 = graph.SquaredResidual(f);
     if (chi2 > f.gate || chi2 < 0) reject.insert(i);
   }
@@ -123,7 +122,7 @@ bool FixedLagSmoother::Gate(Graph& graph) {
     std::vector<Active> keep;
     for (auto& a : active_) {
       if (a.factor >= 0 && reject.count(a.factor)) {
-        factors[a.factor].rejected = true;
+        graph.factor(a.factor).rejected = true;
         rejected_live_.push_back(a.factor);
       } else {
         keep.push_back(std::move(a));
@@ -140,7 +139,7 @@ std::vector<LinearTerm> FixedLagSmoother::Terms(Graph& graph, const std::vector<
   for (const Active* a : entries) {
     LinearTerm t;
     if (a->factor >= 0) {
-      GraphFactor& f = graph.factors()[a->factor];
+      GraphFactor& f = graph.factor(a->factor);
       t.cost = f.cost.get();
       t.loss = f.loss;
       t.blocks = graph.ParameterBlocks(f);
@@ -270,11 +269,10 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
     if (touches(a.states)) involved.push_back(&a);
   MarginalizationResult m = Marginalize(Terms(graph, involved), remove,
                                         [this](double* b) { return Info(b); });
-  auto& factors = graph.factors();
   std::set<const MarginalPrior*> old_priors;
   for (const Active* a : involved) {
     if (a->factor >= 0) {
-      GraphFactor& f = factors[a->factor];
+      GraphFactor& f = graph.factor(a->factor);
       if (on_leave) on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), false);
       if (options_.release) f.cost.reset();
     } else {
@@ -286,7 +284,7 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
   active_ = std::move(keep);
   std::vector<int> still;
   for (int i : rejected_live_) {
-    GraphFactor& f = factors[i];
+    GraphFactor& f = graph.factor(i);
     if (touches(f.states)) {
       if (on_leave) on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), true);
       if (options_.release) f.cost.reset();
@@ -313,14 +311,16 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
 }
 
 void FixedLagSmoother::Finish(Graph& graph, const LeaveFn& on_leave) {
-  auto& factors = graph.factors();
   for (const auto& a : active_)
     if (a.factor >= 0 && on_leave) {
-      GraphFactor& f = factors[a.factor];
+      GraphFactor& f = graph.factor(a.factor);
       on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), false);
     }
   for (int i : rejected_live_)
-    if (on_leave) on_leave(factors[i], graph.SquaredResidual(factors[i]), factors[i].cost->num_residuals(), true);
+    if (on_leave) {
+      GraphFactor& f = graph.factor(i);
+      on_leave(f, graph.SquaredResidual(f), f.cost->num_residuals(), true);
+    }
 }
 
 void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {

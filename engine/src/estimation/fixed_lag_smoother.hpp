@@ -74,6 +74,12 @@ class FixedLagSmoother {
 
   /// True once the state was marginalised: no factor can be added on it.
   bool IsMarginalized(const StateRef& s) const;
+  /// Index of the oldest state of `body` not marginalised (0 before any update).
+  int FirstLive(int body) const {
+    return body >= 0 && body < static_cast<int>(first_live_.size()) ? first_live_[body] : 0;
+  }
+  /// Graph factors before this index have been taken into the window (or dropped as late).
+  std::size_t NextFactor() const { return next_factor_; }
 
   /// After an update with options.covariance: the joint tangent covariance
   /// of every body's newest state, in body order (15 columns per body; a

@@ -1,5 +1,6 @@
-// What a run reports: per-instance counts, solves, fixed-lag updates, the
-// real-time trajectory, consistency against truth and the health checks.
+// What a run reports: per-instance counts, solves, fixed-lag updates and the
+// health checks (the trajectories, with their metrics and consistency
+// against truth, are in the session's TrajectoryArchive).
 #pragma once
 
 #include <map>
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "estimation/latency_histogram.hpp"
 #include "estimation/solve_report.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "kestrel/nav_state.hpp"
@@ -28,15 +30,6 @@ struct InstanceStats {
   long dof = 0;           ///< sum of residual dimensions of active factors
 };
 
-/// One state of the real-time trajectory: as estimated when it was its body's newest.
-struct RealtimeState {
-  Time stamp = 0;
-  NavState x;
-  NavState::Tangent sigma = NavState::Tangent::Constant(std::numeric_limits<double>::quiet_NaN());
-  double nees = std::numeric_limits<double>::quiet_NaN();  ///< against truth, when both exist
-  int nees_dim = 0;
-};
-
 struct RunReport {
   std::string estimator;  ///< "batch" or "fixed_lag"
   std::vector<SolveReport> solves;  ///< the final (batch) solves
@@ -44,12 +37,13 @@ struct RunReport {
   std::string start;                ///< batch: the start its final solves went on from ("fixed_lag", "predict")
   double start_cost_fixed_lag = -1, start_cost_predict = -1;  ///< batch: final cost of the first solve from each start
   double initialisation_seconds = 0;
-  std::vector<double> update_seconds;  ///< fixed-lag: latency of each update
+  LatencyHistogram update_seconds;  ///< fixed-lag: latency of the updates
   long marginalized_states = 0;
   long update_iterations = 0;  ///< fixed-lag: solver iterations over all updates
   std::map<std::string, double> update_seconds_by_part;  ///< fixed-lag: add, solve, gate, covariance, marginalize, relinearize
+  long peak_graph_states = 0;   ///< most states held in the graph at once (all bodies)
+  long peak_graph_factors = 0;  ///< most factors held at once (released ones included)
   long late_factors = 0;  ///< factors on states already marginalised (dropped, counted per instance)
-  std::vector<std::vector<RealtimeState>> realtime;  ///< fixed-lag: per body
   std::vector<InstanceStats> instances;
   double wall_seconds = 0;
   double read_seconds = 0;

@@ -2,6 +2,7 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -162,6 +163,9 @@ void Session::Prepare() {
   sink.ThrowIfAny();
   estimator_ = MakeEstimator(pipeline_);
   report_.estimator = pipeline_.estimator.String("type");
+  const std::vector<std::string> formats = pipeline_.outputs.StringList("trajectory");
+  auto wants = [&](const char* f) { return std::find(formats.begin(), formats.end(), f) != formats.end(); };
+  archive_.SetFormats(wants("tum"), wants("csv"));
   report_.health = std::make_shared<SolutionHealth>(pipeline_.estimator.Struct("health"), pipeline_.bodies);
   // Motion models first on a shared topic: factors at a stamp may predict from it.
   for (auto& r : routes_)
@@ -202,6 +206,7 @@ void Session::Run() {
   }
   report_.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   estimator_->Finish(*this);
+  ArchiveRemaining();
   report_.instances = stats_;
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -292,6 +297,53 @@ void Session::CreateState(int body, Time stamp) {
     for (auto& r : pending_)
       if (!TryResolve(r, false)) still.push_back(std::move(r));
     pending_ = std::move(still);
+  }
+}
+
+void Session::CountGraphPeak() {
+  long states = 0;
+  for (int b = 0; b < graph_.NumBodies(); ++b)
+    states += static_cast<long>(graph_.States(b).size() - graph_.States(b).first());
+  report_.peak_graph_states = std::max(report_.peak_graph_states, states);
+  report_.peak_graph_factors =
+      std::max(report_.peak_graph_factors, static_cast<long>(graph_.NumFactors() - graph_.FirstFactor()));
+}
+
+void Session::Retire(const std::vector<int>& state_end, std::size_t factor_end) {
+  CountGraphPeak();
+  for (int b = 0; b < graph_.NumBodies() && b < static_cast<int>(state_end.size()); ++b) {
+    const StateList& st = graph_.States(b);
+    const std::size_t end = std::min<std::size_t>(std::max(state_end[b], 0), initialised_.at(b));
+    if (end <= st.first()) continue;
+    TrajectoryRecorder& rec = archive_.Final(b, bodies_[b].cfg->name, false, HasTruth(b));
+    for (std::size_t i = st.first(); i < end; ++i) rec.Add({st[i].stamp, graph_.Get(st[i].ref), std::nullopt, {}});
+    graph_.RetireStates(b, end);
+    TruthTrack& truth = bodies_[b].truth;
+    archive_.Settle(b, truth, false);
+    truth.DropBefore(std::min(graph_.States(b).front().stamp, archive_.OldestPending(b)));
+  }
+  graph_.RetireFactors(factor_end);
+}
+
+void Session::RecordRealtime(int body, RecordedState s) {
+  const bool covariance = pipeline_.estimator.Bool("covariance");
+  archive_.Realtime(body, bodies_.at(body).cfg->name, covariance, HasTruth(body)).Add(std::move(s));
+  archive_.Settle(body, bodies_[body].truth, false);
+}
+
+void Session::ArchiveRemaining() {
+  CountGraphPeak();
+  for (int b = 0; b < graph_.NumBodies(); ++b) {
+    const StateList& st = graph_.States(b);
+    const bool with_sigma = b < static_cast<int>(report_.sigmas.size()) && report_.sigmas[b].size() == st.size() &&
+                            st.first() == 0;
+    TrajectoryRecorder& rec = archive_.Final(b, bodies_[b].cfg->name, with_sigma, HasTruth(b));
+    for (const auto& s : st) {
+      RecordedState r{s.stamp, graph_.Get(s.ref), std::nullopt, {}};
+      if (with_sigma) r.sigma = report_.sigmas[b][s.ref.index];
+      rec.Add(std::move(r));
+    }
+    archive_.Settle(b, bodies_[b].truth, true);
   }
 }
 

@@ -45,6 +45,14 @@ class Session final : public FactorContext, public EstimatorHost {
   /// kestrel::Error. A diverged estimate ends reading early (report().health).
   void Run();
 
+  /// From now on the trajectories are written into pending files in `dir`
+  /// as their states become final (before Run; without it they are held in
+  /// memory). WriteRunOutputs puts them in place.
+  void StreamOutputsTo(const std::string& dir) { archive_.StreamTo(dir); }
+  /// The trajectories (complete once Run has returned).
+  TrajectoryArchive& archive() { return archive_; }
+  const TrajectoryArchive& archive() const { return archive_; }
+
   const Graph& graph() const { return graph_; }
   const RunReport& report() const { return report_; }
   const TruthTrack& truth(int body) const override { return bodies_.at(body).truth; }
@@ -60,6 +68,8 @@ class Session final : public FactorContext, public EstimatorHost {
   std::vector<InstanceStats>& all_stats() override { return stats_; }
   RunReport& report() override { return report_; }
   SolutionHealth& health() override { return *report_.health; }
+  void Retire(const std::vector<int>& state_end, std::size_t factor_end) override;
+  void RecordRealtime(int body, RecordedState s) override;
 
   // FactorContext
   void AddAt(Time stamp, const std::vector<int>& bodies, std::unique_ptr<StateResidual> residual,
@@ -68,7 +78,7 @@ class Session final : public FactorContext, public EstimatorHost {
              const Measurement* measurement) override;
   void Skip(const Measurement& measurement, const std::string& reason) override;
   NavState Estimate(const StateRef& state) const override { return graph_.Get(state); }
-  const std::vector<StateInfo>& States(int body) const override { return graph_.States(body); }
+  const StateList& States(int body) const override { return graph_.States(body); }
   int BodyId(const std::string& name) const override { return pipeline_.BodyIndex(name); }
 
  private:
@@ -118,6 +128,11 @@ class Session final : public FactorContext, public EstimatorHost {
   /// The prior on a body's first state, centred on its initial value.
   void AddFirstStatePrior(int body);
   NavState InitialFirstState(int body) const;
+  /// After the estimator's Finish: the states still in the graph to the archive.
+  void ArchiveRemaining();
+  /// The graph's size into the report's peaks.
+  void CountGraphPeak();
+  bool HasTruth(int body) const { return !bodies_.at(body).cfg->truth_topic.empty(); }
 
   const Pipeline& pipeline_;
   Graph graph_;
@@ -131,6 +146,7 @@ class Session final : public FactorContext, public EstimatorHost {
   std::vector<std::size_t> initialised_;  ///< per body: states with initial values
   bool data_done_ = false;
   RunReport report_;
+  TrajectoryArchive archive_;
   std::unique_ptr<Estimator> estimator_;
 };
 

@@ -9,7 +9,9 @@
 namespace kestrel {
 
 bool Session::Accepts(const StateRef& s, InstanceStats& st) {
-  if (estimator_->Accepts(s)) return true;
+  // A state that left the graph was marginalised first.
+  const bool here = s.index >= 0 && static_cast<std::size_t>(s.index) >= graph_.States(s.body).first();
+  if (here && estimator_->Accepts(s)) return true;
   ++st.skipped["late: its state had already left the fixed-lag window (marginalised)"];
   ++report_.late_factors;
   return false;
@@ -44,8 +46,8 @@ bool Session::TryResolve(Request& r, bool final_pass) {
       ++st.skipped["before the first state of " + br.cfg->name];
       return true;
     }
+    if (!Accepts(StateRef{b, idx}, st)) return true;
     const StateInfo& si = states[idx];
-    if (!Accepts(si.ref, st)) return true;
     Time period = br.period > 0 ? br.period
                  : (!br.cfg->follow.empty() ? bodies_[pipeline_.BodyIndex(br.cfg->follow)].period : 0);
     StateCost::Slot slot;
@@ -121,10 +123,10 @@ void Session::AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateRe
     if (s.body < 0 || s.body >= graph_.NumBodies() || s.index < 0 ||
         s.index >= static_cast<int>(graph_.States(s.body).size()))
       throw PluginError("'" + who + "': AddOn on a state that does not exist");
-    times.push_back(graph_.States(s.body)[s.index].stamp);
   }
   for (const auto& s : states)
     if (!Accepts(s, stats_.at(current_instance_))) return;
+  for (const auto& s : states) times.push_back(graph_.States(s.body)[s.index].stamp);
   const Instance& inst = instances_.at(current_instance_);
   GraphFactor f;
   f.cost = std::make_unique<StateCost>(std::shared_ptr<StateResidual>(std::move(residual)),

@@ -33,6 +33,23 @@ struct EstimatedState {
   NavState x;
 };
 
+/// The metrics, one state at a time (long runs: no trajectory held).
+class MetricsAccumulator {
+ public:
+  /// One estimated state against the truth at its time.
+  void Add(const NavState& estimate, const NavState& truth);
+  TrajectoryMetrics Get() const;
+
+ private:
+  struct Acc {
+    double sum2 = 0, max = 0;
+    void Add(double e);
+    AxisStats Get(int n) const;
+  };
+  int samples_ = 0;
+  Acc pos_[3], pos3_, vel3_, rpy_[3], ang_;
+};
+
 TrajectoryMetrics ComputeMetrics(const std::vector<EstimatedState>& estimate, const TruthTrack& truth);
 
 }  // namespace kestrel

@@ -41,4 +41,20 @@ std::optional<NavState> TruthTrack::At(Time t) const {
   return x;
 }
 
+bool TruthTrack::Settled(Time t) const {
+  auto it = std::upper_bound(stamps_.begin(), stamps_.end(), t);
+  return stamps_.end() - it >= 2;
+}
+
+void TruthTrack::DropBefore(Time t) {
+  // At(t') reads samples from upper_bound(t') - 2 on.
+  const auto it = std::upper_bound(stamps_.begin(), stamps_.end(), t);
+  const std::ptrdiff_t n = (it - stamps_.begin()) - 2;
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    stamps_.pop_front();
+    p_.pop_front();
+    q_.pop_front();
+  }
+}
+
 }  // namespace kestrel

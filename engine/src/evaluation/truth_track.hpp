@@ -2,6 +2,7 @@
 // linear in position, slerp in attitude; velocity by central differences.
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -23,10 +24,18 @@ class TruthTrack {
   /// Pose and velocity at t (zero biases); nullopt outside [first, last].
   std::optional<NavState> At(Time t) const;
 
+  /// True when At(t) can no longer change as samples are added: two samples
+  /// after t exist (the interpolation's and the velocity difference's).
+  bool Settled(Time t) const;
+
+  /// Forgets the samples that no At(t') with t' >= t needs (long runs:
+  /// the truth is kept only around the states still to be compared).
+  void DropBefore(Time t);
+
  private:
-  std::vector<Time> stamps_;
-  std::vector<Eigen::Vector3d> p_;
-  std::vector<Eigen::Quaterniond> q_;
+  std::deque<Time> stamps_;
+  std::deque<Eigen::Vector3d> p_;
+  std::deque<Eigen::Quaterniond> q_;
 };
 
 }  // namespace kestrel

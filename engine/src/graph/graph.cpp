@@ -1,6 +1,8 @@
 #include "graph/graph.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace kestrel {
 
@@ -18,9 +20,31 @@ StateRef Graph::AddState(int body, Time stamp, const NavState& guess) {
   blocks.stamp = stamp;
   blocks.Set(guess);
   b.blocks.push_back(blocks);
+  if (b.states.size() == 0) b.first_stamp = stamp;
   StateRef ref{body, static_cast<int>(b.states.size())};
   b.states.push_back({ref, stamp});
   return ref;
+}
+
+StateBlocks& Graph::BlocksOf(Body& b, const StateRef& s) {
+  if (s.index < 0 || static_cast<std::size_t>(s.index) < b.states.first())
+    throw std::out_of_range("state " + std::to_string(s.index) + " of body '" + b.name + "' has left the graph");
+  return b.blocks.at(static_cast<std::size_t>(s.index) - b.states.first());
+}
+
+void Graph::RetireStates(int body, std::size_t end) {
+  Body& b = bodies_.at(body);
+  while (b.states.first() < end && !b.states.empty()) {
+    b.states.pop_front();
+    b.blocks.pop_front();
+  }
+}
+
+void Graph::RetireFactors(std::size_t end) {
+  while (!factors_.empty() && first_factor_ < end && !factors_.front().cost) {
+    factors_.pop_front();
+    ++first_factor_;
+  }
 }
 
 long Graph::TangentDimension() const {
@@ -30,10 +54,13 @@ long Graph::TangentDimension() const {
 }
 
 int Graph::StateAtOrBefore(int body, Time t) const {
-  const auto& s = bodies_.at(body).states;
+  const Body& b = bodies_.at(body);
+  const StateList& s = b.states;
+  if (s.size() == 0 || t < b.first_stamp) return -1;
   auto it = std::upper_bound(s.begin(), s.end(), t,
                              [](Time v, const StateInfo& i) { return v < i.stamp; });
-  return static_cast<int>(it - s.begin()) - 1;
+  // Before the oldest state still here: the last retired one (if any) is at or before t.
+  return static_cast<int>(s.first() + (it - s.begin())) - 1;
 }
 
 std::vector<double*> Graph::ParameterBlocks(const GraphFactor& f) {

@@ -1,6 +1,11 @@
 // The factor graph: state variables of every body (as Ceres parameter
 // blocks) and factors (a StateCost, the states it touches, its loss, the
 // instance it came from). Estimators read and solve it; it knows no sensor.
+//
+// States and factors keep their indices for the whole run. On long fixed-lag
+// runs the oldest leave (RetireStates, RetireFactors) once marginalised and
+// handed to the outputs, so that memory stays flat; indices before
+// States(b).first() and FirstFactor() then refer to nothing.
 #pragma once
 
 #include <ceres/loss_function.h>
@@ -33,8 +38,9 @@ class Graph {
   struct Body {
     std::string name;
     bool position_only = false;
-    std::deque<StateBlocks> blocks;  ///< stable addresses
-    std::vector<StateInfo> states;
+    std::deque<StateBlocks> blocks;  ///< stable addresses; blocks[i] is state states.first() + i
+    StateList states;
+    Time first_stamp = 0;  ///< of the first state ever created
   };
 
   int AddBody(const std::string& name, bool position_only);
@@ -42,21 +48,37 @@ class Graph {
 
   int NumBodies() const { return static_cast<int>(bodies_.size()); }
   const Body& body(int b) const { return bodies_.at(b); }
-  StateBlocks& Blocks(const StateRef& s) { return bodies_.at(s.body).blocks.at(s.index); }
-  const StateBlocks& Blocks(const StateRef& s) const { return bodies_.at(s.body).blocks.at(s.index); }
+  StateBlocks& Blocks(const StateRef& s) { return BlocksOf(bodies_.at(s.body), s); }
+  const StateBlocks& Blocks(const StateRef& s) const { return BlocksOf(const_cast<Body&>(bodies_.at(s.body)), s); }
   NavState Get(const StateRef& s) const { return Blocks(s).Get(); }
   void Set(const StateRef& s, const NavState& x) { Blocks(s).Set(x); }
-  const std::vector<StateInfo>& States(int b) const { return bodies_.at(b).states; }
+  const StateList& States(int b) const { return bodies_.at(b).states; }
 
-  /// Tangent dimensions of every state (15 each; 3 for a position-only body).
+  /// The states of `body` before index `end` leave the graph (their blocks
+  /// are freed; no factor still in use may touch them).
+  void RetireStates(int body, std::size_t end);
+
+  /// Tangent dimensions of every state created (15 each; 3 for a position-only body).
   long TangentDimension() const;
 
-  /// Index of the last state of `body` with stamp <= t, or -1.
+  /// Index of the last state of `body` with stamp <= t, or -1 when none
+  /// was ever created before t. The index is below States(body).first()
+  /// when that state has left the graph.
   int StateAtOrBefore(int body, Time t) const;
 
   void AddFactor(GraphFactor f) { factors_.push_back(std::move(f)); }
-  std::vector<GraphFactor>& factors() { return factors_; }
-  const std::vector<GraphFactor>& factors() const { return factors_; }
+  /// The factors still in the graph, oldest first: factor(FirstFactor()) ...
+  std::deque<GraphFactor>& factors() { return factors_; }
+  const std::deque<GraphFactor>& factors() const { return factors_; }
+  /// Factor by index (FirstFactor() <= i < NumFactors()).
+  GraphFactor& factor(std::size_t i) { return factors_.at(i - first_factor_); }
+  /// Index of the oldest factor still in the graph.
+  std::size_t FirstFactor() const { return first_factor_; }
+  /// Factors created so far (the index the next one gets).
+  std::size_t NumFactors() const { return first_factor_ + factors_.size(); }
+  /// The oldest factors leave, as long as they were released (no cost) and
+  /// their index is below `end`.
+  void RetireFactors(std::size_t end);
 
   /// The parameter blocks of a factor, five per base state.
   std::vector<double*> ParameterBlocks(const GraphFactor& f);
@@ -65,8 +87,11 @@ class Graph {
   double SquaredResidual(const GraphFactor& f);
 
  private:
+  static StateBlocks& BlocksOf(Body& b, const StateRef& s);
+
   std::vector<Body> bodies_;
-  std::vector<GraphFactor> factors_;
+  std::deque<GraphFactor> factors_;
+  std::size_t first_factor_ = 0;
 };
 
 }  // namespace kestrel

@@ -12,18 +12,13 @@
 #include "estimation/solution_health.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "io/atomic_file.hpp"
+#include "io/trajectory_archive.hpp"
 
 namespace kestrel {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
 
 json Stats(const AxisStats& s) { return {{"rms", s.rms}, {"max", s.max}}; }
 
@@ -38,49 +33,6 @@ json MetricsJson(const TrajectoryMetrics& m, bool position_only) {
                        {"yaw", Stats(m.attitude_rpy[2])}, {"angle", Stats(m.attitude_angle)}};
   j["attitude_definition"] = "roll/pitch/yaw: Euler angles (R = Rz*Ry*Rx) of estimate minus truth, wrapped; angle: |Log(R_true^T R_est)|";
   return j;
-}
-
-std::string TumText(const std::vector<EstimatedState>& est) {
-  std::ostringstream os;
-  for (const auto& e : est) {
-    os << FormatSeconds(e.stamp) << ' ' << Num(e.x.p_W.x()) << ' ' << Num(e.x.p_W.y()) << ' '
-       << Num(e.x.p_W.z()) << ' ' << Num(e.x.q_WB.x()) << ' ' << Num(e.x.q_WB.y()) << ' '
-       << Num(e.x.q_WB.z()) << ' ' << Num(e.x.q_WB.w()) << '\n';
-  }
-  return os.str();
-}
-
-/// `sigmas` (one per state) and `nees` (one per state) are optional.
-std::string StatesCsv(const std::vector<EstimatedState>& est, const std::vector<NavState::Tangent>* sigmas,
-                      const std::vector<double>* nees) {
-  std::ostringstream os;
-  os << "t,px,py,pz,qx,qy,qz,qw,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz";
-  if (sigmas)
-    os << ",sig_rx,sig_ry,sig_rz,sig_px,sig_py,sig_pz,sig_vx,sig_vy,sig_vz,sig_bax,sig_bay,sig_baz,sig_bgx,sig_bgy,sig_bgz";
-  if (nees) os << ",nees";
-  os << '\n';
-  for (std::size_t k = 0; k < est.size(); ++k) {
-    const NavState& x = est[k].x;
-    os << FormatSeconds(est[k].stamp);
-    for (double v : {x.p_W.x(), x.p_W.y(), x.p_W.z(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.q_WB.w(),
-                     x.v_W.x(), x.v_W.y(), x.v_W.z(), x.ba.x(), x.ba.y(), x.ba.z(), x.bg.x(),
-                     x.bg.y(), x.bg.z()})
-      os << ',' << Num(v);
-    if (sigmas)
-      for (int i = 0; i < NavState::kTangentDim; ++i) os << ',' << Num((*sigmas)[k][i]);
-    if (nees) os << ',' << Num((*nees)[k]);
-    os << '\n';
-  }
-  return os.str();
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
 json HealthJson(const SolutionHealth& h) {
@@ -154,76 +106,33 @@ std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& d
   return path;
 }
 
-std::vector<std::string> WriteRunOutputs(const Session& session, const std::string& dir) {
+std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir) {
   EnsureDirectory(dir);
   const Pipeline& p = session.pipeline();
   const Graph& g = session.graph();
   const RunReport& rep = session.report();
   std::vector<std::string> written;
-  std::vector<std::string> formats = p.outputs.StringList("trajectory");
-  auto wants = [&](const char* f) { return std::find(formats.begin(), formats.end(), f) != formats.end(); };
 
   json summary;
   summary["pipeline"] = p.name;
   summary["pipeline_file"] = p.file;
+  for (const auto& path : session.archive().Commit(dir)) written.push_back(path);
   for (int b = 0; b < g.NumBodies(); ++b) {
     const auto& body = g.body(b);
-    const auto& states = g.States(b);
-    std::vector<EstimatedState> est;
-    for (const auto& s : states) est.push_back({s.stamp, g.Get(s.ref)});
-    const bool with_sigma = !rep.sigmas.empty() && rep.sigmas[b].size() == states.size();
-    if (wants("tum")) {
-      std::string path = (fs::path(dir) / ("trajectory_" + body.name + ".tum")).string();
-      WriteFileAtomically(path, TumText(est));
-      written.push_back(path);
-    }
-    if (wants("csv")) {
-      std::string path = (fs::path(dir) / ("states_" + body.name + ".csv")).string();
-      WriteFileAtomically(path, StatesCsv(est, with_sigma ? &rep.sigmas[b] : nullptr, nullptr));
-      written.push_back(path);
-    }
-    // Fixed-lag: each state as estimated when it was its body's newest.
-    const bool realtime = b < static_cast<int>(rep.realtime.size());
-    std::vector<EstimatedState> rt;
-    std::vector<NavState::Tangent> rt_sigma;
-    std::vector<double> rt_nees;
-    double nees_sum = 0;
-    long nees_n = 0;
-    int nees_dim = 0;
-    if (realtime) {
-      for (const auto& r : rep.realtime[b]) {
-        rt.push_back({r.stamp, r.x});
-        rt_sigma.push_back(r.sigma);
-        rt_nees.push_back(r.nees);
-        if (std::isfinite(r.nees)) {
-          nees_sum += r.nees;
-          ++nees_n;
-          nees_dim = r.nees_dim;
-        }
-      }
-      if (wants("tum")) {
-        std::string path = (fs::path(dir) / ("trajectory_" + body.name + ".realtime.tum")).string();
-        WriteFileAtomically(path, TumText(rt));
-        written.push_back(path);
-      }
-      if (wants("csv")) {
-        const bool cov = p.estimator.Bool("covariance");
-        std::string path = (fs::path(dir) / ("states_" + body.name + ".realtime.csv")).string();
-        WriteFileAtomically(path, StatesCsv(rt, cov ? &rt_sigma : nullptr, cov ? &rt_nees : nullptr));
-        written.push_back(path);
-      }
-    }
+    const TrajectoryRecorder* fin = session.archive().FinalOf(b);
+    const TrajectoryRecorder* rt = session.archive().RealtimeOf(b);
+    const bool has_truth = !session.truth(b).empty();
     json jb;
-    jb["states"] = states.size();
-    if (!states.empty()) {
-      jb["first_state_s"] = ToSeconds(states.front().stamp);
-      jb["last_state_s"] = ToSeconds(states.back().stamp);
-      const NavState& xl = est.back().x;
+    jb["states"] = fin ? fin->count() : 0;
+    if (fin && fin->count() > 0) {
+      jb["first_state_s"] = ToSeconds(fin->first_stamp());
+      jb["last_state_s"] = ToSeconds(fin->last().stamp);
+      const NavState& xl = fin->last().x;
       jb["final"] = {{"position", {xl.p_W.x(), xl.p_W.y(), xl.p_W.z()}},
                      {"accel_bias", {xl.ba.x(), xl.ba.y(), xl.ba.z()}},
                      {"gyro_bias", {xl.bg.x(), xl.bg.y(), xl.bg.z()}}};
-      if (with_sigma) {
-        const auto& s = rep.sigmas[b].back();
+      if (fin->last().sigma) {
+        const auto& s = *fin->last().sigma;
         auto arr = [&](int o) {
           json a = json::array();
           for (int i = 0; i < 3; ++i) a.push_back(std::isfinite(s[o + i]) ? json(s[o + i]) : json(nullptr));
@@ -234,17 +143,18 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
         jb["final"]["position_sigma"] = arr(NavState::kP);
       }
     }
-    const TruthTrack& truth = session.truth(b);
-    if (!truth.empty()) jb["metrics"] = MetricsJson(ComputeMetrics(est, truth), body.position_only);
-    if (realtime) {
-      jb["realtime_states"] = rt.size();
-      if (!truth.empty() && !rt.empty()) jb["realtime_metrics"] = MetricsJson(ComputeMetrics(rt, truth), body.position_only);
-      if (nees_n > 0)
-        jb["nees"] = {{"mean", nees_sum / static_cast<double>(nees_n)},
-                      {"dimension", nees_dim},
-                      {"samples", nees_n},
-                      {"definition", nees_dim == 3 ? "position error against truth, newest-state covariance"
-                                                   : "attitude (Log(R_est^T R_true)) and position error against truth, newest-state covariance"}};
+    if (fin && has_truth) jb["metrics"] = MetricsJson(fin->metrics().Get(), body.position_only);
+    if (rt) {
+      jb["realtime_states"] = rt->count();
+      if (has_truth && rt->count() > 0) jb["realtime_metrics"] = MetricsJson(rt->metrics().Get(), body.position_only);
+      if (rt->nees_samples() > 0) {
+        const int dim = rt->nees_dimension();
+        jb["nees"] = {{"mean", rt->nees_sum() / static_cast<double>(rt->nees_samples())},
+                      {"dimension", dim},
+                      {"samples", rt->nees_samples()},
+                      {"definition", dim == 3 ? "position error against truth, newest-state covariance"
+                                              : "attitude (Log(R_est^T R_true)) and position error against truth, newest-state covariance"}};
+      }
     }
     summary["bodies"][body.name] = jb;
   }
@@ -286,14 +196,13 @@ std::vector<std::string> WriteRunOutputs(const Session& session, const std::stri
   je["window_s"] = p.estimator.Double("window_s");
   if (rep.estimator == "fixed_lag") {
     const auto& u = rep.update_seconds;
-    je["updates"] = u.size();
-    je["update_latency_ms"] = {{"median", 1e3 * Quantile(u, 0.5)},
-                               {"p99", 1e3 * Quantile(u, 0.99)},
-                               {"max", u.empty() ? 0.0 : 1e3 * *std::max_element(u.begin(), u.end())}};
+    je["updates"] = u.count();
+    je["update_latency_ms"] = {{"median", 1e3 * u.Quantile(0.5)}, {"p99", 1e3 * u.Quantile(0.99)}, {"max", 1e3 * u.max()}};
     je["marginalized_states"] = rep.marginalized_states;
     je["update_seconds_by_part"] = rep.update_seconds_by_part;
     je["update_iterations"] = rep.update_iterations;
   }
+  je["graph"] = {{"peak_states", rep.peak_graph_states}, {"peak_factors", rep.peak_graph_factors}};
   je["late_factors"] = rep.late_factors;
   summary["estimator"] = je;
   if (rep.health) summary["health"] = HealthJson(*rep.health);

@@ -17,7 +17,8 @@ namespace kestrel {
 std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& dir,
                                   const std::string& name = "pipeline.resolved.yaml");
 
-/// Writes every result file; returns their paths.
-std::vector<std::string> WriteRunOutputs(const Session& session, const std::string& dir);
+/// Writes every result file (the trajectories: puts the archive's files in
+/// place); returns their paths.
+std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir);
 
 }  // namespace kestrel
