@@ -46,6 +46,7 @@ kestrel_test(engine_tests
   engine/truth_metrics_test.cpp
   engine/trajectory_archive_test.cpp
   engine/latency_histogram_test.cpp
+  engine/solution_health_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.

@@ -1,5 +1,6 @@
 #include "estimation/batch_estimator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -94,6 +95,13 @@ std::vector<std::vector<NavState>> Snapshot(const Graph& g) {
     for (const auto& s : g.States(b)) x[b].push_back(g.Get(s.ref));
   return x;
 }
+/// Residual dimensions of the factors in the solve minus the estimated parameters.
+long Redundancy(const Graph& g) {
+  long dims = 0;
+  for (const auto& f : g.factors())
+    if (f.cost && !f.rejected) dims += f.cost->num_residuals();
+  return dims - g.TangentDimension();
+}
 void Restore(Graph& g, const std::vector<std::vector<NavState>>& x) {
   for (int b = 0; b < g.NumBodies(); ++b)
     for (const auto& s : g.States(b)) g.Set(s.ref, x[b][s.ref.index]);
@@ -104,22 +112,49 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
   Graph& g = host.graph();
   RunReport& rep = host.report();
   SolutionHealth& health = host.health();
-  auto solve = [&](const char* which) {
-    SolveReport r = smoother_.Solve(g);
+  // The dead-reckoned start's solve is abandoned when, after
+  // compare_iterations iterations, both (a) it still fits past the fit
+  // check's limit (chi2 = 2 cost over the redundancy) and (b) its cost falls
+  // too slowly to reach the first start's within the solver's iterations, at
+  // its rate over the last kRateWindow iterations. Dead reckoning over the
+  // study's 150 s falls by under 1 % an iteration from 1e11 and took 7 of the
+  // batch's 9 s to end there. Either test alone would have abandoned the
+  // rescue of study seed 5: that solve falls from 1.1e6 to 2828 between
+  // iterations 20 and 30 (fast, but still a bad fit), then crawls (a good
+  // fit, slowly), and converges at 1349 after 78, below the pass's 1574. A
+  // comparison solve that stops early is not a finding (it is not the
+  // answer; the final solves are checked); a failed or non-finite one is.
+  constexpr int kRateWindow = 5;
+  const Params& init = pipeline_.estimator.Struct("initialization");
+  const int patience = static_cast<int>(init.Int("compare_iterations"));
+  const int max_iterations = static_cast<int>(pipeline_.estimator.Struct("solver").Int("max_iterations"));
+  const long redundancy = Redundancy(g);
+  const double bad_fit = health.max_chi2_per_redundancy() * static_cast<double>(redundancy);
+  auto solve = [&](const char* which, double target) {
+    std::vector<double> costs;
+    auto stop = [&](int iteration, double cost) {
+      costs.push_back(cost);
+      if (iteration < patience || !(target > 0) || cost <= target || costs.size() <= kRateWindow) return false;
+      if (redundancy <= 0 || !(2.0 * cost > bad_fit)) return false;
+      const double rate = std::log(costs[costs.size() - 1 - kRateWindow] / cost) / kRateWindow;  // e-folds per iteration
+      const double needed = std::log(cost / target);
+      return rate * static_cast<double>(max_iterations - iteration) < needed;
+    };
+    SolveReport r = smoother_.Solve(g, target > 0 ? BatchSmoother::StopFn(stop) : nullptr);
     rep.solves.push_back(r);
-    health.CheckSolve(std::string("solve from the ") + which + " start", r);
+    if (!r.usable || !std::isfinite(r.final_cost)) health.CheckSolve(std::string("solve from the ") + which + " start", r);
     return r;
   };
-  const SolveReport a = solve("fixed-lag");
+  const SolveReport a = solve("fixed-lag", 0.0);
   const auto from_pass = Snapshot(g);
   host.InitialiseFromFirstStates();
   host.RefreshPredictors();
-  const SolveReport b = solve("dead-reckoned");
+  const SolveReport b = solve("dead-reckoned", a.usable && std::isfinite(a.final_cost) ? a.final_cost : 0.0);
   const bool a_ok = a.usable && std::isfinite(a.final_cost);
   const bool b_ok = b.usable && std::isfinite(b.final_cost);
   rep.start_cost_fixed_lag = a_ok ? a.final_cost : -1;
   rep.start_cost_predict = b_ok ? b.final_cost : -1;
-  if (a_ok && b_ok) health.CheckStartDependence(a.final_cost, b.final_cost);
+  if (a_ok && b_ok) health.CheckStartDependence(a.final_cost, b.final_cost, redundancy);
   if (b_ok && (!a_ok || b.final_cost < a.final_cost)) {
     rep.start = "predict";
   } else {

@@ -35,9 +35,27 @@ void BatchSmoother::Build(Graph& graph) {
   }
 }
 
-SolveReport BatchSmoother::Solve(Graph& graph) {
+namespace {
+/// Ends a solve early (as USER_SUCCESS: the estimate is usable) when `stop` says so.
+class StopWhen final : public ceres::IterationCallback {
+ public:
+  explicit StopWhen(const BatchSmoother::StopFn& stop) : stop_(stop) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    return stop_(s.iteration, s.cost) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const BatchSmoother::StopFn& stop_;
+};
+}  // namespace
+
+SolveReport BatchSmoother::Solve(Graph& graph, const StopFn& stop) {
   Build(graph);
-  return RunSolver(options_, problem_.get());
+  if (!stop) return RunSolver(options_, problem_.get());
+  ceres::Solver::Options o = options_;
+  StopWhen callback(stop);
+  o.callbacks.push_back(&callback);
+  return RunSolver(o, problem_.get());
 }
 
 std::vector<std::vector<NavState::Tangent>> BatchSmoother::MarginalSigmas(Graph& graph,

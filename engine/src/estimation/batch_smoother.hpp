@@ -21,8 +21,12 @@ class BatchSmoother {
   /// `solver`: validated SolverSchema() values.
   explicit BatchSmoother(const Params& solver);
 
-  /// Builds the problem from every factor of `graph` not rejected and solves it.
-  SolveReport Solve(Graph& graph);
+  /// Asked after each iteration (its number, the cost): true ends the solve there.
+  using StopFn = std::function<bool(int iteration, double cost)>;
+
+  /// Builds the problem from every factor of `graph` not rejected and solves
+  /// it; `stop` (optional) may end it early, with a usable estimate.
+  SolveReport Solve(Graph& graph, const StopFn& stop = nullptr);
 
   /// Marginal standard deviations of every variable state's tangent (15 per
   /// state, NaN where a block is constant) after Solve. Empty with a message

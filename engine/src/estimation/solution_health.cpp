@@ -188,10 +188,15 @@ void SolutionHealth::CheckFit(const std::vector<InstanceStats>& instances, long 
   Add(HealthFinding::kWarning, "fit", "solution", msg);
 }
 
-void SolutionHealth::CheckStartDependence(double cost_fixed_lag, double cost_predict) {
+void SolutionHealth::CheckStartDependence(double cost_fixed_lag, double cost_predict, long redundancy) {
   const double low = std::min(cost_fixed_lag, cost_predict);
   const double apart = std::abs(cost_fixed_lag - cost_predict);
   if (!(apart > 0.01 * low)) return;
+  // A start whose solve fits as badly as the fit check's limit (chi2 = 2 cost)
+  // did not find another minimum: it failed (dead reckoning kilometres off,
+  // say). The kept solution's own fit is checked by CheckFit.
+  const double high = std::max(cost_fixed_lag, cost_predict);
+  if (redundancy >= min_dof_ && 2.0 * high / static_cast<double>(redundancy) > max_chi2_per_redundancy_) return;
   char msg[400];
   std::snprintf(msg, sizeof msg,
                 "the solution depends on where the solver starts: from the fixed-lag pass it ends at cost %.6g, "

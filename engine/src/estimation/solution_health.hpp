@@ -49,8 +49,10 @@ class SolutionHealth {
   void CheckFit(const std::vector<InstanceStats>& instances, long parameters);
   void CheckCovariance(const std::string& error);
   /// The batch's two starts (initialization.compare_predict): a warning when
-  /// their solves end more than 1 % apart in cost (more than one minimum in reach).
-  void CheckStartDependence(double cost_fixed_lag, double cost_predict);
+  /// their solves end more than 1 % apart in cost (more than one minimum in
+  /// reach), unless the worse one fits past the `fit` limit (2 cost /
+  /// redundancy): that start failed rather than found another minimum.
+  void CheckStartDependence(double cost_fixed_lag, double cost_predict, long redundancy);
   /// Budgeted solves: how many ended NO_CONVERGENCE; a warning past the limit.
   void Finish();
 
@@ -60,6 +62,8 @@ class SolutionHealth {
   long budgeted_solves() const { return budgeted_solves_; }
   /// CheckFit's figures (redundancy 0 and NaN before it ran).
   long redundancy() const { return redundancy_; }
+  /// The `fit` check's limit (estimator.health.chi2_per_redundancy).
+  double max_chi2_per_redundancy() const { return max_chi2_per_redundancy_; }
   double chi2_per_redundancy() const { return chi2_per_redundancy_; }
   /// "ok", "warnings" or "diverged".
   std::string Status() const;
