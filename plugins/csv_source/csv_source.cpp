@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "csv_units.hpp"
+
 namespace kestrel::csv {
 
 CsvSource::CsvSource(const SourceSetup& setup) {
@@ -16,6 +18,29 @@ CsvSource::CsvSource(const SourceSetup& setup) {
     if (columns.size() != mt->fields.size())
       tp->Fail("columns", "type " + type + " has " + std::to_string(mt->fields.size()) +
                               " fields, found " + std::to_string(columns.size()) + " column names");
+    TopicReader::Options opt;
+    opt.columns = columns;
+    if (tp->Has("units")) {
+      const std::vector<std::string> units = tp->StringList("units");
+      if (units.size() != 1 && units.size() != columns.size())
+        tp->Fail("units", "give one unit for every value column (" + std::to_string(columns.size()) +
+                              ", in field order) or one for all; found " + std::to_string(units.size()));
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        const std::string& u = units.size() == 1 ? units[0] : units[k];
+        std::string allowed;
+        const auto factor = UnitFactor(type, k, u, &allowed);
+        if (!factor)
+          tp->Fail("units", "unknown unit '" + u + "' for column " + columns[k] + " of type " + type +
+                                (allowed.empty() ? " (it takes no unit)" : "; it takes: " + allowed));
+        opt.scale.push_back(*factor);
+      }
+    }
+    if (tp->Has("stamp")) {
+      const Params& st = tp->Struct("stamp");
+      opt.stamp_column = st.String("column");
+      opt.stamp_digits = StampUnitDigits(st.String("unit"));
+    }
+    opt.offset = FromSeconds(tp->Double("time_offset_s"));
     std::filesystem::path file = tp->String("file");
     if (file.is_relative()) file = dir / file;
     std::error_code ec;
@@ -26,7 +51,7 @@ CsvSource::CsvSource(const SourceSetup& setup) {
     if (!std::filesystem::is_regular_file(status))
       tp->Fail("file", "not a regular file (a directory, FIFO or device): " + file.lexically_normal().string());
     topics_.push_back({name, type, file.lexically_normal().string()});
-    readers_.push_back(std::make_unique<TopicReader>(name, type, file.lexically_normal().string(), columns));
+    readers_.push_back(std::make_unique<TopicReader>(name, type, file.lexically_normal().string(), std::move(opt)));
   }
   for (auto& r : readers_) heads_.push_back(r->Next());
 }

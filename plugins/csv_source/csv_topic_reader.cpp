@@ -27,25 +27,40 @@ std::vector<std::string> Split(const std::string& line) {
 }
 }  // namespace
 
-TopicReader::TopicReader(std::string topic, std::string type, std::string path,
-                         std::vector<std::string> columns)
-    : topic_(std::move(topic)), type_(std::move(type)), path_(std::move(path)), in_(path_) {
+TopicReader::TopicReader(std::string topic, std::string type, std::string path, Options options)
+    : topic_(std::move(topic)), type_(std::move(type)), path_(std::move(path)), options_(std::move(options)), in_(path_) {
   if (!in_) throw DataError(path_ + ": cannot open the CSV file of topic '" + topic_ + "'");
   std::string line;
   if (!ReadLine(&line)) Fail("the file is empty (expected a header row)");
   header_ = Split(line);
-  for (std::size_t i = 0; i < header_.size(); ++i) {
-    const std::string& h = header_[i];
-    const bool seconds = h == "t" || h == "time" || h == "stamp";
-    const bool nanos = h == "t_ns" || h == "time_ns" || h == "stamp_ns";
-    if (!seconds && !nanos) continue;
-    if (stamp_col_ >= 0)
-      Fail("two stamp columns (" + Printable(header_[stamp_col_]) + " and " + Printable(h) + "); keep one");
-    stamp_col_ = static_cast<int>(i);
-    stamp_in_ns_ = nanos;
+  auto have = [&] {
+    std::string h;
+    for (const auto& c : header_) h += (h.empty() ? "" : ", ") + Printable(c);
+    return h;
+  };
+  if (!options_.stamp_column.empty()) {
+    for (std::size_t i = 0; i < header_.size(); ++i)
+      if (header_[i] == options_.stamp_column) stamp_col_ = static_cast<int>(i);
+    if (stamp_col_ < 0)
+      Fail("no stamp column " + Printable(options_.stamp_column) + " (stamp.column); the header has: " + have());
+    stamp_digits_ = options_.stamp_digits;
+  } else {
+    for (std::size_t i = 0; i < header_.size(); ++i) {
+      const std::string& h = header_[i];
+      const bool seconds = h == "t" || h == "time" || h == "stamp";
+      const bool nanos = h == "t_ns" || h == "time_ns" || h == "stamp_ns";
+      if (!seconds && !nanos) continue;
+      if (stamp_col_ >= 0)
+        Fail("two stamp columns (" + Printable(header_[stamp_col_]) + " and " + Printable(h) +
+             "); keep one, or name it in stamp.column");
+      stamp_col_ = static_cast<int>(i);
+      stamp_digits_ = nanos ? 0 : 9;
+    }
+    if (stamp_col_ < 0)
+      Fail("no stamp column in the header (expected t, time or stamp in seconds, or t_ns, time_ns or stamp_ns in "
+           "nanoseconds, or name it with stamp: {column: ..., unit: s|ms|us|ns}); the header has: " + have());
   }
-  if (stamp_col_ < 0)
-    Fail("no stamp column in the header (expected t, time or stamp in seconds, or t_ns, time_ns or stamp_ns in nanoseconds)");
+  const std::vector<std::string>& columns = options_.columns;
   std::string missing;
   for (const auto& c : columns) {
     int found = -1;
@@ -59,11 +74,7 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path,
       if (header_[i] == mt->label_field) label_col_ = static_cast<int>(i);
     if (label_col_ < 0) missing += (missing.empty() ? "" : ", ") + mt->label_field;
   }
-  if (!missing.empty()) {
-    std::string have;
-    for (const auto& h : header_) have += (have.empty() ? "" : ", ") + Printable(h);
-    Fail("missing column(s) " + missing + " for type " + type_ + "; the header has: " + have);
-  }
+  if (!missing.empty()) Fail("missing column(s) " + missing + " for type " + type_ + "; the header has: " + have());
 }
 
 void TopicReader::Fail(const std::string& what) const {
@@ -106,12 +117,20 @@ std::optional<Measurement> TopicReader::Next() {
   m.topic = topic_;
   m.type = type_;
   m.origin = path_ + ":" + std::to_string(line_no_);
+  const bool integer_ns = stamp_digits_ == 0 && options_.stamp_column.empty();
   std::optional<Time> stamp =
-      stamp_in_ns_ ? ParseNanoseconds(f[stamp_col_]) : ParseSeconds(f[stamp_col_]);
+      integer_ns ? ParseNanoseconds(f[stamp_col_]) : ParseDecimalTime(f[stamp_col_], stamp_digits_);
+  static const char* const kUnitNames[] = {"nanoseconds", "", "", "microseconds", "", "", "milliseconds", "", "", "seconds"};
   if (!stamp)
-    Fail("column " + header_[stamp_col_] + ": '" + Printable(f[stamp_col_]) + "' is not a valid stamp (expected " +
-         (stamp_in_ns_ ? "an integer number of nanoseconds" : "a number of seconds") +
+    Fail("column " + Printable(header_[stamp_col_]) + ": '" + Printable(f[stamp_col_]) + "' is not a valid stamp (expected " +
+         (integer_ns ? std::string("an integer number of nanoseconds") : std::string("a number of ") + kUnitNames[stamp_digits_]) +
          " within int64 nanoseconds, |t| <= 9223372036.854775807 s)");
+  if (options_.offset != 0) {
+    Time shifted = 0;
+    if (__builtin_add_overflow(*stamp, options_.offset, &shifted))
+      Fail("stamp " + Printable(f[stamp_col_]) + " plus time_offset_s is past int64 nanoseconds");
+    stamp = shifted;
+  }
   if (last_stamp_ && *stamp <= *last_stamp_)
     Fail("stamp " + Printable(f[stamp_col_]) + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
          " s): stamps must increase");
@@ -126,7 +145,7 @@ std::optional<Measurement> TopicReader::Next() {
       Fail("column " + Printable(header_[value_cols_[k]]) + ": '" + Printable(s) + "' is not a number");
     if (!std::isfinite(v))
       Fail("column " + Printable(header_[value_cols_[k]]) + ": value is " + Printable(s) + " (NaN/Inf not allowed)");
-    m.values[static_cast<Eigen::Index>(k)] = v;
+    m.values[static_cast<Eigen::Index>(k)] = options_.scale.empty() ? v : v * options_.scale[k];
   }
   if (label_col_ >= 0) m.label = f[label_col_];
   ++rows_;

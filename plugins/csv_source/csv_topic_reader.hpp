@@ -1,7 +1,9 @@
 // Reads one topic's CSV file: a header row, then one measurement per row.
 //
 // The stamp is the column named t, time or stamp (seconds, decimal; parsed
-// exactly to nanoseconds) or t_ns, time_ns or stamp_ns (integer nanoseconds).
+// exactly to nanoseconds) or t_ns, time_ns or stamp_ns (integer nanoseconds),
+// or the column and unit given in the topic's `stamp:`; `time_offset_s` is
+// added to it. Values are multiplied by their column's unit factor (SI).
 // The value columns are the measurement type's field names (or `columns:`);
 // a text-valued type (mode) reads its label column (named after the type's
 // label field, e.g. `mode`) as text.
@@ -24,8 +26,14 @@ class TopicReader {
   /// The longest row read (bytes, without the newline).
   static constexpr std::size_t kMaxLineBytes = 1 << 20;
 
-  TopicReader(std::string topic, std::string type, std::string path,
-              std::vector<std::string> columns);
+  struct Options {
+    std::vector<std::string> columns;  ///< value columns, in field order
+    std::vector<double> scale;         ///< per value column: factor to SI (empty: 1)
+    std::string stamp_column;          ///< empty: t/time/stamp or t_ns/time_ns/stamp_ns
+    int stamp_digits = 9;              ///< with stamp_column: 9 s, 6 ms, 3 us, 0 ns
+    Time offset = 0;                   ///< added to every stamp
+  };
+  TopicReader(std::string topic, std::string type, std::string path, Options options);
   /// The next row as a measurement, or nullopt at the end of the file.
   std::optional<Measurement> Next();
   const std::string& path() const { return path_; }
@@ -37,7 +45,8 @@ class TopicReader {
   std::string topic_, type_, path_;
   std::ifstream in_;
   long line_no_ = 0;
-  bool stamp_in_ns_ = false;
+  Options options_;
+  int stamp_digits_ = 9;  ///< of the stamp column: 9 seconds ... 0 nanoseconds
   int stamp_col_ = -1;
   std::vector<int> value_cols_;
   int label_col_ = -1;  ///< text column (type mode), or -1

@@ -13,10 +13,14 @@ kestrel::PluginDescriptor Describe() {
 
 - The stamp column is `t`, `time` or `stamp` (seconds, decimal; parsed exactly to the
   nanosecond) or `t_ns`, `time_ns`, `stamp_ns` (integer nanoseconds).
+- `stamp: {column: <name>, unit: s|ms|us|ns}` names another stamp column and its unit
+  (decimal numbers, parsed exactly); `time_offset_s` is added to every stamp of the topic.
 - The value columns are named after the type's fields (`imu`: ax ay az wx wy wz;
   `position`: x y z; `pose`: x y z qx qy qz qw; `velocity`: vx vy vz; `range`: range;
   `scalar`, `flag`: value; `mode`: a text column `mode`), or listed in `columns:`.
-  Other columns are ignored.
+  Other columns are ignored. `units:` (one per column, or one for all) converts them
+  to the type's SI units: `[g, g, g, deg/s, deg/s, deg/s]` for an IMU logging in g and
+  deg/s; a unit the field cannot take (deg/s for an accelerometer column) is an error.
 - Blank lines and lines starting with `#` are skipped.
 - Errors name the file and line: stamps that do not increase, NaN or Inf, short or long
   rows, rows over 1 MiB (1,048,576 bytes), text where a number belongs (shown with control
@@ -31,8 +35,19 @@ any length are read in constant memory.)";
   topic.String("file", "CSV file, relative to dir");
   topic.Enum("type", types, "measurement type of the rows (docs/pipeline.md lists the fields)");
   topic.StringList("columns", "value column names in type field order (default: the type's field names)").Optional();
+  topic.StringList("units", "units of the value columns in field order, or one for all: values are converted to the "
+                   "type's SI units (imu: m/s^2, g, mg and rad/s, deg/s; position, range: m, cm, mm, km, ft; "
+                   "velocity: m/s, cm/s, mm/s, km/h; pose quaternions: 1; scalar: any of these, to its SI unit)")
+      .Optional();
+  kestrel::ParamSchema stamp;
+  stamp.String("column", "header name of the stamp column");
+  stamp.Enum("unit", {"s", "ms", "us", "ns"}, "unit of the stamps (decimal numbers, parsed exactly)").Default("s");
+  topic.Struct("stamp", stamp, "the stamp column and its unit (default: t, time or stamp in s; t_ns, time_ns or "
+               "stamp_ns in ns)").Optional();
+  topic.Double("time_offset_s", "s", "added to every stamp of the topic: a sensor clock 0.3 s behind the IMU's "
+               "needs 0.3").Default(0.0).Min(-1e6).Max(1e6);
   d.schema.Path("dir", "folder holding the CSV files (relative to the pipeline file)").Default(".");
-  d.schema.Map("topics", topic, "topic name -> {file, type, columns}");
+  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, stamp, time_offset_s}");
   d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::csv::CsvSource>(s); };
   return d;
 }

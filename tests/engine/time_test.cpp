@@ -22,6 +22,23 @@ TEST(Time, RoundsTheTenthDecimal) {
 
 TEST(Time, ParsesScientificNotation) { EXPECT_EQ(ParseSeconds("1e-3"), 1000000); }
 
+TEST(Time, ParsesMillisecondsMicrosecondsAndNanosecondsExactly) {
+  EXPECT_EQ(ParseDecimalTime("1432235498031.234567", 6), 1432235498031234567LL);  // ms
+  EXPECT_EQ(ParseDecimalTime("1432235498031234.567", 3), 1432235498031234567LL);  // us
+  EXPECT_EQ(ParseDecimalTime("1432235498031234567", 0), 1432235498031234567LL);   // ns
+  EXPECT_EQ(ParseDecimalTime("-2.5", 6), -2500000LL);
+  EXPECT_EQ(ParseDecimalTime("0.0015", 3), 2);  // the fourth decimal of a microsecond rounds
+  EXPECT_EQ(ParseDecimalTime("2.5e3", 3), 2500000LL);
+  EXPECT_EQ(ParseDecimalTime("12.5", 9), ParseSeconds("12.5"));
+  // The int64 limit holds in every unit.
+  EXPECT_EQ(ParseDecimalTime("9223372036854.775807", 6), std::numeric_limits<Time>::max());
+  EXPECT_FALSE(ParseDecimalTime("9223372036854.775808", 6));
+  EXPECT_FALSE(ParseDecimalTime("9223372036854776", 3));
+  EXPECT_FALSE(ParseDecimalTime("1e19", 0));
+  EXPECT_FALSE(ParseDecimalTime("1", 10));
+  EXPECT_FALSE(ParseDecimalTime("ms", 6));
+}
+
 TEST(Time, RejectsGarbage) {
   EXPECT_FALSE(ParseSeconds(""));
   EXPECT_FALSE(ParseSeconds("abc"));

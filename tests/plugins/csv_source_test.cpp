@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "config/validate.hpp"
@@ -107,6 +108,66 @@ TEST_F(CsvSourceTest, StampsPastTheInt64LimitAreAClearError) {
 TEST_F(CsvSourceTest, MissingFileIsAConfigErrorAtTheKey) {
   std::string e = ErrorOf("topics:\n  /a: {file: nope.csv, type: position}\n");
   EXPECT_NE(e.find("p.yaml:2:14: data.topics./a.file: file not found"), std::string::npos) << e;
+}
+
+// Issue 10: files as they come. The quadrotor set logs its gyro in deg/s (read as rad/s it
+// gave a silently wrong solution), others log stamps in ms under another name, and one
+// path's clock is 0.3 s behind the IMU's.
+TEST_F(CsvSourceTest, UnitsConvertValuesToSi) {
+  test::WriteText(dir_.File("imu.csv"), "t,ax,ay,az,wx,wy,wz\n1,0,0.5,1,90,0,-180\n");
+  auto s = Open("topics:\n  /imu: {file: imu.csv, type: imu, units: [g, g, g, deg/s, deg/s, deg/s]}\n");
+  auto m = s->Next();
+  ASSERT_TRUE(m);
+  EXPECT_DOUBLE_EQ(m->values[1], 0.5 * 9.80665);
+  EXPECT_DOUBLE_EQ(m->values[2], 9.80665);
+  EXPECT_DOUBLE_EQ(m->values[3], M_PI / 2);
+  EXPECT_DOUBLE_EQ(m->values[5], -M_PI);
+  test::WriteText(dir_.File("p.csv"), "t,x,y,z\n1,1500,-20,3\n");
+  auto p = Open("topics:\n  /p: {file: p.csv, type: position, units: [mm]}\n");  // one for all
+  m = p->Next();
+  ASSERT_TRUE(m);
+  EXPECT_DOUBLE_EQ(m->values[0], 1.5);
+  EXPECT_DOUBLE_EQ(m->values[1], -0.02);
+}
+
+TEST_F(CsvSourceTest, AUnitAFieldCannotTakeIsAnErrorAtTheKeyNamingWhatItTakes) {
+  test::WriteText(dir_.File("imu.csv"), "t,ax,ay,az,wx,wy,wz\n1,0,0,1,0,0,0\n");
+  std::string e = ErrorOf("topics:\n  /imu: {file: imu.csv, type: imu, units: [deg/s, g, g, deg/s, deg/s, deg/s]}\n");
+  EXPECT_NE(e.find("p.yaml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("data.topics./imu.units: unknown unit 'deg/s' for column ax of type imu; it takes: m/s^2, g, mg"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("topics:\n  /imu: {file: imu.csv, type: imu, units: [g, deg/s]}\n");
+  EXPECT_NE(e.find("give one unit for every value column (6, in field order) or one for all; found 2"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("topics:\n  /imu: {file: imu.csv, type: imu, units: [furlong]}\n");
+  EXPECT_NE(e.find("unknown unit 'furlong' for column ax"), std::string::npos) << e;
+}
+
+TEST_F(CsvSourceTest, AStampColumnByNameAndUnitAndATimeOffset) {
+  test::WriteText(dir_.File("a.csv"), "timestamp_ms,t,x,y,z\n1432235498031.234567,99,1,2,3\n1432235498041,98,1,2,3\n");
+  auto s = Open("topics:\n  /a: {file: a.csv, type: position, stamp: {column: timestamp_ms, unit: ms}, time_offset_s: -0.3}\n");
+  auto m = s->Next();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->stamp, Time{1432235498031234567} - Time{300000000});  // exact to the nanosecond
+  m = s->Next();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->stamp, Time{1432235498041000000} - Time{300000000});
+  test::WriteText(dir_.File("b.csv"), "t_us,x,y,z\n2500000,1,2,3\n");
+  auto u = Open("topics:\n  /b: {file: b.csv, type: position, stamp: {column: t_us, unit: us}}\n");
+  m = u->Next();
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->stamp, Time{2500000000});
+  std::string e = ErrorOf("topics:\n  /b: {file: b.csv, type: position, stamp: {column: time_us}}\n");
+  EXPECT_NE(e.find("b.csv:1: topic '/b': no stamp column time_us (stamp.column); the header has: t_us, x, y, z"),
+            std::string::npos)
+      << e;
+  test::WriteText(dir_.File("c.csv"), "t_us,x,y,z\n2.5e6,1,2,3\nsoon,1,2,3\n");
+  e = ErrorOf("topics:\n  /c: {file: c.csv, type: position, stamp: {column: t_us, unit: us}}\n");
+  EXPECT_NE(e.find("c.csv:3: topic '/c': column t_us: 'soon' is not a valid stamp (expected a number of microseconds"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace

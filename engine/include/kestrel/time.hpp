@@ -31,6 +31,12 @@ std::optional<Time> ParseSeconds(std::string_view text);
 /// Parses an integer number of nanoseconds.
 std::optional<Time> ParseNanoseconds(std::string_view text);
 
+/// Parses a decimal number of units of 10^unit_digits nanoseconds (9:
+/// seconds, as ParseSeconds; 6: milliseconds; 3: microseconds; 0:
+/// nanoseconds, rounded) into nanoseconds, exactly for plain decimals.
+/// nullopt when not a finite number, past int64 ns, or unit_digits outside 0..9.
+std::optional<Time> ParseDecimalTime(std::string_view text, int unit_digits);
+
 /// "12.345678901" (seconds with nine decimals).
 std::string FormatSeconds(Time t);
 

@@ -52,8 +52,10 @@ std::optional<Time> ParseNanoseconds(std::string_view text) {
   return WithSign(value, negative);
 }
 
-std::optional<Time> ParseSeconds(std::string_view text) {
-  if (text.empty()) return std::nullopt;
+std::optional<Time> ParseDecimalTime(std::string_view text, int unit_digits) {
+  if (text.empty() || unit_digits < 0 || unit_digits > 9) return std::nullopt;
+  std::uint64_t unit = 1;  // nanoseconds per unit: 10^unit_digits
+  for (int k = 0; k < unit_digits; ++k) unit *= 10;
   // Plain decimal: [sign] digits [. digits] -> exact integer arithmetic.
   std::size_t i = 0;
   bool negative = false;
@@ -88,21 +90,21 @@ std::optional<Time> ParseSeconds(std::string_view text) {
       }
       const auto d = static_cast<std::uint64_t>(c - '0');
       if (!after_dot) {
-        // whole * 10 + d <= limit / 1e9 (the same 9223372036 s for both signs)
-        if (whole > (limit / kNanos - d) / 10) return std::nullopt;
+        // whole * 10 + d <= limit / unit (for seconds the same 9223372036 s for both signs)
+        if (whole > (limit / unit - d) / 10) return std::nullopt;
         whole = whole * 10 + d;
-      } else if (frac_digits < 9) {
+      } else if (frac_digits < unit_digits) {
         frac = frac * 10 + d;
         ++frac_digits;
-      } else if (frac_digits == 9) {
+      } else if (frac_digits == unit_digits) {
         round_up = d >= 5;
         ++frac_digits;
       }
     }
-    for (int k = std::min(frac_digits, 9); k < 9; ++k) frac *= 10;
-    const std::uint64_t whole_ns = whole * kNanos;  // <= limit: checked above
-    const std::uint64_t rest = frac + (round_up ? 1 : 0);  // <= 1e9
-    if (rest > limit - whole_ns) return std::nullopt;  // e.g. 9223372036.854775808
+    for (int k = std::min(frac_digits, unit_digits); k < unit_digits; ++k) frac *= 10;
+    const std::uint64_t whole_ns = whole * unit;  // <= limit: checked above
+    const std::uint64_t rest = frac + (round_up ? 1 : 0);  // <= unit
+    if (rest > limit - whole_ns) return std::nullopt;  // e.g. 9223372036.854775808 s
     return WithSign(whole_ns + rest, negative);
   }
   // Scientific notation and the like: through strtod.
@@ -110,9 +112,12 @@ std::optional<Time> ParseSeconds(std::string_view text) {
   char* end = nullptr;
   double v = std::strtod(copy.c_str(), &end);
   if (end != copy.c_str() + copy.size() || !std::isfinite(v)) return std::nullopt;
-  if (std::abs(v) > 9.2e9) return std::nullopt;
-  return FromSeconds(v);
+  const double ns = v * static_cast<double>(unit);
+  if (std::abs(ns) > 9.2e18) return std::nullopt;
+  return static_cast<Time>(std::llround(ns));
 }
+
+std::optional<Time> ParseSeconds(std::string_view text) { return ParseDecimalTime(text, 9); }
 
 std::string FormatSeconds(Time t) {
   char buf[48];
