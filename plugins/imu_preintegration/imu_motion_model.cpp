@@ -60,7 +60,8 @@ ImuMotionModel::ImuMotionModel(const MotionSetup& setup)
         return o;
       }()) {}
 
-ImuMotionModel::ImuMotionModel(ImuMotionOptions options) : options_(std::move(options)) {
+ImuMotionModel::ImuMotionModel(ImuMotionOptions options)
+    : options_(std::move(options)), plausibility_(FromSeconds(2.0), options_.noise.gravity_W.norm()) {
   std::string error;
   if (!options_.noise.IsValid(&error)) throw Error(Describe(options_) + ": noise: " + error);
 }
@@ -90,6 +91,7 @@ void ImuMotionModel::OnMeasurement(const Measurement& m) {
   s.a_m = m.values.head<3>();
   s.w_m = m.values.tail<3>();
   samples_.push_back(s);
+  plausibility_.Add(s.stamp, s.a_m, s.w_m);
 }
 
 void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorContext& ctx) {
@@ -104,6 +106,10 @@ void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorCo
                     FormatSeconds(b.stamp) +
                     " s cannot be connected (does the IMU data start after the body's states?)");
 
+  if (!plausibility_reported_ && plausibility_.Ready()) {
+    plausibility_reported_ = true;
+    for (const auto& doubt : plausibility_.Findings()) ctx.Warn("topic " + options_.topic + ": " + doubt);
+  }
   const NavState x_a = ctx.Estimate(a.ref);
   auto pim = std::make_shared<Preintegration>(options_.noise, x_a.ba, x_a.bg);
   IntegrateSamples(samples_, a.stamp, b.stamp, pim.get(), BeforeFirstSample::kHoldFirst);
@@ -152,9 +158,18 @@ bool ImuMotionModel::Relinearize(const FactorContext& ctx) {
 
 void ImuMotionModel::Prune() {
   const std::size_t before = intervals_.size();
-  intervals_.erase(std::remove_if(intervals_.begin(), intervals_.end(),
-                                  [](const Interval& in) { return in.pim.use_count() <= 1; }),
-                   intervals_.end());
+  auto released = [](const Interval& in) { return in.pim.use_count() <= 1; };
+  // The engine releases the oldest intervals first (the fixed-lag window
+  // moves on): those leave from the front at every state. The rest is looked
+  // through only when the list has doubled since the last look, so a run
+  // whose factors all live (batch) pays O(1) per state, not O(intervals):
+  // at 15,000 s (150,000 intervals) the full look at every state cost
+  // minutes.
+  while (!intervals_.empty() && released(intervals_.front())) intervals_.pop_front();
+  if (intervals_.size() >= 2 * scanned_size_) {
+    intervals_.erase(std::remove_if(intervals_.begin(), intervals_.end(), released), intervals_.end());
+    scanned_size_ = std::max<std::size_t>(intervals_.size(), 64);
+  }
   if (intervals_.size() == before || samples_.empty()) return;
   // Oldest time any live factor or any future prediction (from a state that
   // still exists: at least the newest) can start from.

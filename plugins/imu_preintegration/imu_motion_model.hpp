@@ -18,12 +18,14 @@
 //   relinearize: { accel_bias: 0.1 m/s^2, gyro_bias: 0.01 rad/s }
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "kestrel/motion_model.hpp"
 #include "kestrel/params.hpp"
+#include "imu_plausibility.hpp"
 #include "preintegration.hpp"
 
 namespace kestrel::imu {
@@ -105,8 +107,11 @@ class ImuMotionModel final : public MotionModel {
   void Prune();
 
   ImuMotionOptions options_;
+  ImuPlausibility plausibility_;  ///< the first seconds of data, reported once
+  bool plausibility_reported_ = false;
   std::vector<ImuSample> samples_;
-  std::vector<Interval> intervals_;
+  std::deque<Interval> intervals_;
+  std::size_t scanned_size_ = 64;  ///< intervals_ after the last full look (Prune)
   Time newest_state_stamp_ = 0;
   bool have_state_ = false;
   int num_repreintegrations_ = 0;

@@ -40,7 +40,13 @@ After a solve, intervals whose bias estimate moved more than `relinearize.accel_
 is solved again (`estimator.relinearize_rounds`).
 
 Noise densities are continuous-time: a sample of period dt has covariance `sigma^2 / dt`.
-Bias random walks are per sqrt(s).)";
+Bias random walks are per sqrt(s).
+
+Plausibility (a health warning, `plausibility`, after the first 2 s of data): a mean specific
+force of about 1 (logged in g?) or outside [0.5 g, 1.5 g]; rates past 35 rad/s (2000 deg/s)
+or a mean rate above 5 rad/s (logged in deg/s?). Data in g or deg/s read as SI gives a wrong
+solution with no error; declare the units (csv source: `units:`). Small rates of a still IMU
+in deg/s are not caught: from the IMU alone they look like a steady yaw turn.)";
   d.accepted_types = {"imu"};
 
   kestrel::ParamSchema noise;

@@ -300,9 +300,11 @@ class FakeContext final : public FactorContext {
   NavState Estimate(const StateRef& s) const override { return estimates.at(s.index); }
   const StateList& States(int) const override { return state_list; }
   int BodyId(const std::string&) const override { return 0; }
+  void Warn(const std::string& message) override { warnings.push_back(message); }
 
   std::vector<Added> added;
   std::vector<std::string> skipped;
+  std::vector<std::string> warnings;
   std::map<int, NavState> estimates;
   StateList state_list;
 };

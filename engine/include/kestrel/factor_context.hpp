@@ -100,6 +100,12 @@ class FactorContext {
 
   /// Id of a body by name, or -1.
   virtual int BodyId(const std::string& name) const = 0;
+
+  /// A doubt about the data that is not an error (gyro rates that look like
+  /// deg/s, a specific force far from g): a health warning of the run
+  /// (check `plausibility`, subject the calling instance), printed and in
+  /// summary.json; `--strict` fails on it. Say what was seen and what to check.
+  virtual void Warn(const std::string& message) = 0;
 };
 
 }  // namespace kestrel

@@ -80,6 +80,7 @@ class Session final : public FactorContext, public EstimatorHost {
   NavState Estimate(const StateRef& state) const override { return graph_.Get(state); }
   const StateList& States(int body) const override { return graph_.States(body); }
   int BodyId(const std::string& name) const override { return pipeline_.BodyIndex(name); }
+  void Warn(const std::string& message) override;
 
  private:
   struct BodyRuntime {

@@ -147,6 +147,11 @@ void Session::Skip(const Measurement&, const std::string& reason) {
   ++stats_.at(current_instance_).skipped[reason];
 }
 
+void Session::Warn(const std::string& message) {
+  const std::string& who = stats_.at(current_instance_).name;
+  report_.health->Plausibility(who, who + ": " + message);
+}
+
 void Session::RefreshPredictors() {
   for (auto& f : graph_.factors()) {
     if (!f.cost) continue;  // released by the fixed-lag smoother

@@ -55,6 +55,10 @@ class SolutionHealth {
   void CheckStartDependence(double cost_fixed_lag, double cost_predict, long redundancy);
   /// Budgeted solves: how many ended NO_CONVERGENCE; a warning past the limit.
   void Finish();
+  /// A plugin's doubt about its data (FactorContext::Warn).
+  void Plausibility(const std::string& subject, const std::string& message) {
+    Add(HealthFinding::kWarning, "plausibility", subject, message);
+  }
 
   bool diverged() const;
   const std::vector<HealthFinding>& findings() const { return findings_; }
