@@ -131,9 +131,11 @@ std::optional<Measurement> TopicReader::Next() {
       Fail("stamp " + Printable(f[stamp_col_]) + " plus time_offset_s is past int64 nanoseconds");
     stamp = shifted;
   }
-  if (last_stamp_ && *stamp <= *last_stamp_)
-    Fail("stamp " + Printable(f[stamp_col_]) + " is not after the previous row's (" + FormatSeconds(*last_stamp_) +
-         " s): stamps must increase");
+  if (last_stamp_ && *stamp <= *last_stamp_) {
+    const bool converted = options_.offset != 0 || stamp_digits_ != 9;  // say it in the same unit as the previous
+    Fail("stamp " + Printable(f[stamp_col_]) + (converted ? " (" + FormatSeconds(*stamp) + " s)" : std::string()) +
+         " is not after the previous row's (" + FormatSeconds(*last_stamp_) + " s): stamps must increase");
+  }
   m.stamp = *stamp;
   last_stamp_ = stamp;
   m.values.resize(static_cast<Eigen::Index>(value_cols_.size()));

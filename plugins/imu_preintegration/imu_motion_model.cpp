@@ -108,7 +108,10 @@ void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorCo
 
   if (!plausibility_reported_ && plausibility_.Ready()) {
     plausibility_reported_ = true;
-    for (const auto& doubt : plausibility_.Findings()) ctx.Warn("topic " + options_.topic + ": " + doubt);
+    // One warning with every doubt: the run's health merges findings of one check and subject.
+    std::string doubts;
+    for (const auto& doubt : plausibility_.Findings()) doubts += (doubts.empty() ? "" : "; and ") + doubt;
+    if (!doubts.empty()) ctx.Warn("topic " + options_.topic + ": " + doubts);
   }
   const NavState x_a = ctx.Estimate(a.ref);
   auto pim = std::make_shared<Preintegration>(options_.noise, x_a.ba, x_a.bg);

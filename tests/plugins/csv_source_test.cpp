@@ -163,6 +163,13 @@ TEST_F(CsvSourceTest, AStampColumnByNameAndUnitAndATimeOffset) {
   EXPECT_NE(e.find("b.csv:1: topic '/b': no stamp column time_us (stamp.column); the header has: t_us, x, y, z"),
             std::string::npos)
       << e;
+  // Out of order: both stamps in seconds after the offset, the row's also as written.
+  test::WriteText(dir_.File("d.csv"), "time_ms,x,y,z\n105100,1,2,3\n104750.000,1,2,3\n");
+  e = ErrorOf("topics:\n  /d: {file: d.csv, type: position, stamp: {column: time_ms, unit: ms}, time_offset_s: 0.3}\n");
+  EXPECT_NE(e.find("d.csv:3: topic '/d': stamp 104750.000 (105.050000000 s) is not after the previous row's "
+                   "(105.400000000 s)"),
+            std::string::npos)
+      << e;
   test::WriteText(dir_.File("c.csv"), "t_us,x,y,z\n2.5e6,1,2,3\nsoon,1,2,3\n");
   e = ErrorOf("topics:\n  /c: {file: c.csv, type: position, stamp: {column: t_us, unit: us}}\n");
   EXPECT_NE(e.find("c.csv:3: topic '/c': column t_us: 'soon' is not a valid stamp (expected a number of microseconds"),

@@ -343,6 +343,11 @@ void Session::ArchiveRemaining() {
       if (with_sigma) r.sigma = report_.sigmas[b][s.ref.index];
       rec.Add(std::move(r));
     }
+    // Fixed-lag: every body has its real-time files, empty when none of its
+    // states was ever estimated as newest (a file of that name from an
+    // earlier run into the folder must not stay beside these results).
+    if (report_.estimator == "fixed_lag")
+      archive_.Realtime(b, bodies_[b].cfg->name, pipeline_.estimator.Bool("covariance"), HasTruth(b));
     archive_.Settle(b, bodies_[b].truth, true);
   }
 }
