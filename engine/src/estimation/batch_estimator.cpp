@@ -135,7 +135,7 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
     auto stop = [&](int iteration, double cost) {
       costs.push_back(cost);
       if (iteration < patience || !(target > 0) || cost <= target || costs.size() <= kRateWindow) return false;
-      if (redundancy <= 0 || !(2.0 * cost > bad_fit)) return false;
+      if (redundancy < health.min_dof() || !(2.0 * cost > bad_fit)) return false;  // as CheckStartDependence
       const double rate = std::log(costs[costs.size() - 1 - kRateWindow] / cost) / kRateWindow;  // e-folds per iteration
       const double needed = std::log(cost / target);
       return rate * static_cast<double>(max_iterations - iteration) < needed;

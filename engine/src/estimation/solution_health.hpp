@@ -66,8 +66,10 @@ class SolutionHealth {
   long budgeted_solves() const { return budgeted_solves_; }
   /// CheckFit's figures (redundancy 0 and NaN before it ran).
   long redundancy() const { return redundancy_; }
-  /// The `fit` check's limit (estimator.health.chi2_per_redundancy).
+  /// The `fit` check's limit (estimator.health.chi2_per_redundancy), and the
+  /// least redundancy it is applied at (estimator.health.min_dof).
   double max_chi2_per_redundancy() const { return max_chi2_per_redundancy_; }
+  long min_dof() const { return min_dof_; }
   double chi2_per_redundancy() const { return chi2_per_redundancy_; }
   /// "ok", "warnings" or "diverged".
   std::string Status() const;
