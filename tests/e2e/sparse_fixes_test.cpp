@@ -94,14 +94,20 @@ TEST_F(SparseFixes, TheBatchReachesTheMinimumOfTheStartFromTruth) {
   EXPECT_FALSE(HasFinding(b, "fit")) << b["health"].dump(2);
   EXPECT_LT(double(b["health"]["chi2_per_redundancy"]), 1.5);
   // Dead reckoning over 150 s of a 100 Hz IMU is far off: its comparison solve
-  // is abandoned after compare_iterations (20), not run to the solver's 100,
-  // and neither it nor the start it failed at is a health finding.
+  // ends far above, and neither its termination nor the start it failed at
+  // is a health finding (it is not the answer).
   EXPECT_EQ(b["solver"]["start"], "fixed_lag");
-  const json& dead_reckoned = b["solver"]["solves"][1];
-  EXPECT_EQ(dead_reckoned["termination"], "USER_SUCCESS") << dead_reckoned.dump();
-  EXPECT_EQ(int(dead_reckoned["iterations"]), 20);
   EXPECT_GT(double(b["solver"]["start_costs"]["predict"]), 1e3 * FinalCost(b));
   EXPECT_EQ(b["health"]["status"], "ok") << b["health"].dump(2);
+  // With compare_iterations: 20 that solve is abandoned after 20 iterations, same answer.
+  auto quick = Run("batch_quick", "--set estimator.initialization.compare_iterations=20");
+  ASSERT_EQ(quick.exit_code, 0) << quick.output;
+  const json q = Summary("batch_quick");
+  const json& dead_reckoned = q["solver"]["solves"][1];
+  EXPECT_EQ(dead_reckoned["termination"], "USER_SUCCESS") << dead_reckoned.dump();
+  EXPECT_EQ(int(dead_reckoned["iterations"]), 20);
+  EXPECT_EQ(Rms(q), Rms(b));
+  EXPECT_EQ(q["health"]["status"], "ok") << q["health"].dump(2);
 }
 
 TEST_F(SparseFixes, TheFormerTenSecondPassEndsInAWrongMinimumAndHealthSaysSo) {

@@ -112,8 +112,10 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
   Graph& g = host.graph();
   RunReport& rep = host.report();
   SolutionHealth& health = host.health();
-  // The dead-reckoned start's solve is abandoned when, after
-  // compare_iterations iterations, both (a) it still fits past the fit
+  // With compare_iterations > 0 (off by default: on the paper experiment it
+  // abandoned a rescue, uwb_alt_hover_0.01 seed 2, 0.198 -> 0.425 m), the
+  // dead-reckoned start's solve is abandoned when, after that many
+  // iterations, both (a) it still fits past the fit
   // check's limit (chi2 = 2 cost over the redundancy) and (b) its cost falls
   // too slowly to reach the first start's within the solver's iterations, at
   // its rate over the last kRateWindow iterations. Dead reckoning over the
@@ -134,7 +136,8 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
     std::vector<double> costs;
     auto stop = [&](int iteration, double cost) {
       costs.push_back(cost);
-      if (iteration < patience || !(target > 0) || cost <= target || costs.size() <= kRateWindow) return false;
+      if (patience <= 0 || iteration < patience || !(target > 0) || cost <= target || costs.size() <= kRateWindow)
+        return false;
       if (redundancy < health.min_dof() || !(2.0 * cost > bad_fit)) return false;  // as CheckStartDependence
       const double rate = std::log(costs[costs.size() - 1 - kRateWindow] / cost) / kRateWindow;  // e-folds per iteration
       const double needed = std::log(cost / target);

@@ -62,9 +62,11 @@ ParamSchema InitializationSchema() {
   s.Bool("compare_predict", "mode fixed_lag: also solve from the dead-reckoned start and go on from the start whose "
          "solve ends at the lower cost (each start fails on some data: the pass through long gaps between fixes, "
          "dead reckoning through long sensor gaps); costs one more solve").Default(true);
-  s.Int("compare_iterations", "", "compare_predict: after this many iterations the dead-reckoned start's solve is "
-        "abandoned once it both fits past estimator.health.chi2_per_redundancy and its cost falls too slowly (at "
-        "its rate of the last 5 iterations) to reach the first start's within solver.max_iterations").Default(20).Min(1).Max(100000);
+  s.Int("compare_iterations", "", "compare_predict: 0 runs both starts' solves to solver.max_iterations; N > 0 "
+        "abandons the dead-reckoned start's solve after N iterations once it both fits past "
+        "estimator.health.chi2_per_redundancy and its cost falls too slowly (at its rate of the last 5 iterations) "
+        "to reach the first start's within solver.max_iterations (faster, but it can lose a rescue)")
+      .Default(0).Min(0).Max(100000);
   return s;
 }
 
