@@ -136,14 +136,14 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
     std::vector<double> costs;
     auto stop = [&](int iteration, double cost) {
       costs.push_back(cost);
-      if (patience <= 0 || iteration < patience || !(target > 0) || cost <= target || costs.size() <= kRateWindow)
-        return false;
+      if (iteration < patience || cost <= target || costs.size() <= kRateWindow) return false;
       if (redundancy < health.min_dof() || !(2.0 * cost > bad_fit)) return false;  // as CheckStartDependence
       const double rate = std::log(costs[costs.size() - 1 - kRateWindow] / cost) / kRateWindow;  // e-folds per iteration
       const double needed = std::log(cost / target);
       return rate * static_cast<double>(max_iterations - iteration) < needed;
     };
-    SolveReport r = smoother_.Solve(g, target > 0 ? BatchSmoother::StopFn(stop) : nullptr);
+    const bool may_stop = patience > 0 && target > 0;  // compare_iterations 0: run to the end
+    SolveReport r = smoother_.Solve(g, may_stop ? BatchSmoother::StopFn(stop) : nullptr);
     rep.solves.push_back(r);
     if (!r.usable || !std::isfinite(r.final_cost)) health.CheckSolve(std::string("solve from the ") + which + " start", r);
     return r;

@@ -86,7 +86,10 @@ void TrajectoryRecorder::Add(RecordedState s) {
   last_ = s;
   last_.pose_cov.resize(0, 0);
   pending_.push_back(std::move(s));
-  if (!options_.has_truth) Settle(TruthTrack(), false);
+  if (!options_.has_truth) {  // nothing to wait for: the row goes out now
+    static const TruthTrack kNoTruth;
+    Settle(kNoTruth, false);
+  }
 }
 
 void TrajectoryRecorder::Settle(const TruthTrack& truth, bool final) {
