@@ -13,6 +13,7 @@ add_library(kestrel SHARED
   src/config/validate.cpp
   src/config/params_file.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/frames.cpp
   src/pipeline/json_schema.cpp
   src/plugins/plugin_registry.cpp
   src/graph/graph.cpp

@@ -2,8 +2,10 @@
 # the engine links none of them.
 add_subdirectory(altimeter)
 add_subdirectory(csv_source)
+add_subdirectory(gnss_position)
 add_subdirectory(hover)
 add_subdirectory(imu_preintegration)
+add_subdirectory(orientation_prior)
 add_subdirectory(position_prior)
 # Optional: built only when librosbag_storage and the ROS message headers are found
 # (rosbag_source/CMakeLists.txt prints why when they are not); sets KESTREL_HAVE_ROSBAG.

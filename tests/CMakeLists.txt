@@ -29,7 +29,7 @@ function(kestrel_test name)
     add_dependencies(${name} ${ARG_DEPENDS})
   else()
     add_dependencies(${name} kestrel_cli kestrel_figure8_sim kestrel_uav_ugv_sim test_plugins csv_source position_prior
-      imu_preintegration uwb_range altimeter hover velocity)
+      imu_preintegration uwb_range altimeter hover velocity orientation_prior gnss_position)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -47,6 +47,7 @@ kestrel_test(engine_tests
   engine/trajectory_archive_test.cpp
   engine/latency_histogram_test.cpp
   engine/solution_health_test.cpp
+  engine/frames_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.
@@ -58,10 +59,12 @@ kestrel_test(plugin_tests
   plugins/altimeter_test.cpp
   plugins/hover_test.cpp
   plugins/velocity_test.cpp
+  plugins/orientation_prior_test.cpp
   ${PLUGIN_DIR}/position_prior/position_residual.cpp
   ${PLUGIN_DIR}/uwb_range/range_residual.cpp
   ${PLUGIN_DIR}/altimeter/altimeter_residual.cpp
   ${PLUGIN_DIR}/velocity/velocity_residual.cpp
+  ${PLUGIN_DIR}/orientation_prior/orientation_residual.cpp
   LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})
 
@@ -131,7 +134,10 @@ kestrel_test(e2e_tests
   e2e/simulate_cli_test.cpp
   e2e/estimators_test.cpp
   e2e/sparse_fixes_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  e2e/datasets_test.cpp
+  e2e/gnss_test.cpp
+  LIBS nlohmann_json::nlohmann_json ${GEOGRAPHICLIB_LIBRARY}
+  INCLUDES ${GEOGRAPHICLIB_INCLUDE_DIR})
 
 # The SDK: install, then build and test the out-of-tree examples against it.
 add_test(NAME sdk_out_of_tree_examples

@@ -17,3 +17,10 @@ data:
     /uav/altimeter:       {type: range, file: null}
     /uav/vo/velocity:     {type: velocity, file: null}
     /uav/autopilot/hover: {type: flag, file: null}
+# The bag's messages carry frame ids: the IMU's is uav/imu, mounted at the body origin, aligned.
+frames:
+  uav/imu: {parent: uav/base_link}
+bodies:
+  uav:
+    frame: uav/base_link
+    motion: {sensor_frame: uav/imu}

@@ -57,6 +57,7 @@ ImuMotionModel::ImuMotionModel(const MotionSetup& setup)
         ImuMotionOptions o = OptionsFromParams(setup.params);
         o.body = setup.body;
         o.topic = setup.topic;
+        o.sensor_frame = setup.sensor_frame;
         return o;
       }()) {}
 
@@ -90,8 +91,22 @@ void ImuMotionModel::OnMeasurement(const Measurement& m) {
   s.stamp = m.stamp;
   s.a_m = m.values.head<3>();
   s.w_m = m.values.tail<3>();
+  if (options_.sensor_frame) {
+    // To the body origin: rotate, and remove the centripetal acceleration of
+    // the lever arm (the angular-acceleration term is neglected: docs/math.md 9.2).
+    const Eigen::Matrix3d R = options_.sensor_frame->R_BS();
+    s.w_m = R * s.w_m;
+    s.a_m = R * s.a_m - s.w_m.cross(s.w_m.cross(options_.sensor_frame->t_BS));
+  }
   samples_.push_back(s);
   plausibility_.Add(s.stamp, s.a_m, s.w_m);
+}
+
+std::optional<Eigen::Vector3d> ImuMotionModel::AngularRate(Time t, const NavState& x) const {
+  if (samples_.empty() || t < samples_.front().stamp || t > samples_.back().stamp) return std::nullopt;
+  auto it = std::upper_bound(samples_.begin(), samples_.end(), t,
+                             [](Time v, const ImuSample& s) { return v < s.stamp; });
+  return Eigen::Vector3d((it - 1)->w_m - x.bg);
 }
 
 void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorContext& ctx) {

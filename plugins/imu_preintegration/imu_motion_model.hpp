@@ -20,6 +20,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct ImuMotionOptions {
   double relinearize_gyro_bias = 0.01;
   std::string body;   ///< for messages
   std::string topic;  ///< for messages
+  /// The IMU's mounting in the body frame (the motion section's sensor_frame):
+  /// each sample is expressed at the body origin before preintegration,
+  /// w_B = R_BS w_S and f_B = R_BS f_S - w_B x (w_B x t_BS) (docs/math.md 9.2).
+  std::optional<SensorFrame> sensor_frame;
 };
 
 /// Reads the validated plugin parameters (see the header comment). Parameters
@@ -88,6 +93,10 @@ class ImuMotionModel final : public MotionModel {
   /// from its linearisation point, re-preintegrates it in place at the
   /// estimate. Returns true when any interval was re-preintegrated.
   bool Relinearize(const FactorContext& ctx) override;
+
+  /// The held sample's angular rate at t (body frame) minus x's gyro bias;
+  /// empty before the first sample or past the newest.
+  std::optional<Eigen::Vector3d> AngularRate(Time t, const NavState& x) const override;
 
   const ImuMotionOptions& options() const { return options_; }
   /// The buffered samples (older ones are dropped once no live factor or

@@ -31,7 +31,11 @@ kestrel::PluginDescriptor Describe() {
 - a bias random-walk factor `(b_j - b_i) / (sigma_b * sqrt(dt_ij))`.
 
 Measurements are type `imu`: specific force (m/s^2) and angular rate (rad/s) in the body
-frame. Each sample is held from its stamp to the next (zero-order hold); samples that
+frame, or in the frame the motion section names with `sensor_frame:` (the IMU's mounting,
+declared under `frames:`). With a sensor frame, each sample is taken to the body origin before
+preintegration: `w_B = R_BS w_S`, `f_B = R_BS f_S - w_B x (w_B x t_BS)` (the lever arm's
+centripetal term; its angular-acceleration term `dw/dt x t_BS` is neglected, an error of
+|dw/dt| |t_BS|). The biases are then estimated in the body frame. Each sample is held from its stamp to the next (zero-order hold); samples that
 straddle a state or measurement time are split. The same preintegration predicts the state
 at any measurement's own time (exact-time association), with its Jacobian.
 
@@ -48,6 +52,7 @@ or a mean rate above 5 rad/s (logged in deg/s?). Data in g or deg/s read as SI g
 solution with no error; declare the units (csv source: `units:`). Small rates of a still IMU
 in deg/s are not caught: from the IMU alone they look like a steady yaw turn.)";
   d.accepted_types = {"imu"};
+  d.takes_sensor_frame = true;
 
   kestrel::ParamSchema noise;
   noise.Double("accel", "m/s^2/sqrt(Hz)", "accelerometer white-noise density sigma_a")

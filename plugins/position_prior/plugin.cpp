@@ -1,6 +1,7 @@
 // Plugin "position_prior": position measurements of a body, in the world frame
 // (body: <name>) or relative to a second body (between: [a, b]).
 #include "kestrel/plugin.hpp"
+#include "kestrel/whitening.hpp"
 #include "position_residual.hpp"
 
 namespace {
@@ -9,11 +10,24 @@ class PositionPrior final : public kestrel::FactorPlugin {
  public:
   explicit PositionPrior(const kestrel::FactorSetup& s)
       : bodies_(s.body_ids),
-        sigma_(s.params.Vector3("sigma")),
         lever_arm_(s.params.Vector3("lever_arm")),
-        in_b_frame_(s.params.String("frame") == "body_b") {
+        in_b_frame_(s.params.String("frame") == "body_b"),
+        from_message_(s.params.String("sigma_from") == "message") {
     if (bodies_.size() == 1 && in_b_frame_)
       s.params.Fail("frame", "frame: body_b needs between: [a, b]; with body: the measurement is in the world frame");
+    if (!from_message_ && !s.params.Has("sigma"))
+      s.params.Fail("sigma", "give sigma (m), or sigma_from: message to use each message's covariance");
+    if (from_message_ && s.params.Has("sigma")) s.params.Fail("sigma", "give sigma or sigma_from: message, not both");
+    if (!from_message_) sigma_ = s.params.Vector3("sigma");
+    if (s.sensor_frame) {
+      if (s.sensor_frame->body != 0)
+        s.params.Fail("lever_arm", "sensor_frame '" + s.sensor_frame->name + "' is fixed in body '" +
+                                       s.bodies.at(static_cast<std::size_t>(s.sensor_frame->body)) +
+                                       "': the measured point is on the first body (" + s.bodies.at(0) + ")");
+      if (lever_arm_.squaredNorm() > 0)
+        s.params.Fail("lever_arm", "give the measured point by lever_arm or by sensor_frame, not both");
+      lever_arm_ = s.sensor_frame->t_BS;
+    }
   }
 
   void OnMeasurement(const kestrel::Measurement& m, kestrel::FactorContext& ctx) override {
@@ -22,24 +36,35 @@ class PositionPrior final : public kestrel::FactorPlugin {
     auto r = bodies_.size() == 2
                  ? std::make_unique<PositionResidual>(PositionResidual::Relative(z, lever_arm_, sigma_, in_b_frame_))
                  : std::make_unique<PositionResidual>(z, lever_arm_, sigma_);
+    if (from_message_) {
+      if (!m.covariance) {
+        ctx.Skip(m, "no covariance in the message (sigma_from: message)");
+        return;
+      }
+      const Eigen::MatrixXd& C = *m.covariance;
+      // A pose's 6x6 covariance: its position block.
+      r->SetSqrtInformation(kestrel::SqrtInformation(C.rows() == 6 ? Eigen::MatrixXd(C.topLeftCorner(3, 3)) : C, 3, m.origin));
+    }
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
   }
 
  private:
   std::vector<int> bodies_;
-  Eigen::Vector3d sigma_, lever_arm_;
+  Eigen::Vector3d sigma_ = Eigen::Vector3d::Ones(), lever_arm_;
   bool in_b_frame_;
+  bool from_message_;
 };
 
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "position_prior";
-  d.version = "1.1.0";
+  d.version = "1.2.0";
   d.role = kestrel::PluginRole::kFactor;
   d.summary =
       "position of a point on a body: in the world frame (body:; the study's LiDAR 'GPS factor'), or "
       "relative to a second body (between: [a, b])";
   d.accepted_types = {"position", "pose"};
+  d.takes_sensor_frame = true;
   d.description = R"(Residual, whitened by the per-axis `sigma`:
 
 - `body: a` (absolute): `r = (p_a + R_a * lever_arm - z) / sigma`, with `z` the measured
@@ -49,11 +74,17 @@ kestrel::PluginDescriptor Describe() {
   with `F = I` (`frame: world`) or `F = R_b^T` (`frame: body_b`, the measurement is in
   b's body frame). For a `kind: position` body b, R_b is the identity.
 
-Measurements of type `pose` use their position part. Each measurement is applied at its
+`sigma_from: message` whitens by each message's covariance instead (the 3x3 position block;
+a message without one is skipped and counted). The measured point is given by `lever_arm` or,
+equivalently, by the instance's `sensor_frame:` (its translation in the first body's frame,
+e.g. a GNSS antenna declared under `frames:`). Measurements of type `pose` use their position part. Each measurement is applied at its
 own stamp (exact association) unless the instance sets `association: nearest`.)";
   d.schema.Vector("sigma", 3, "m", "standard deviation per axis (x, y, z of the measurement frame), or one for all")
       .Broadcast()
-      .Min(0, false);
+      .Min(0, false)
+      .Optional();
+  d.schema.Enum("sigma_from", {"config", "message"}, "config: `sigma`; message: each message's covariance")
+      .Default("config");
   d.schema.Vector("lever_arm", 3, "m", "measured point in the (first) body's frame").Default({0, 0, 0});
   d.schema.Enum("frame", {"world", "body_b"},
                 "relative mode: the measurement is a - b in the world frame, or in body b's frame")

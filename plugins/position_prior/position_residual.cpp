@@ -6,7 +6,7 @@ namespace kestrel::position_prior {
 
 PositionResidual::PositionResidual(const Eigen::Vector3d& z_W, const Eigen::Vector3d& l_B,
                                    const Eigen::Vector3d& sigma)
-    : z_(z_W), l_B_(l_B), inv_sigma_(sigma.cwiseInverse()) {}
+    : z_(z_W), l_B_(l_B), W_(sigma.cwiseInverse().asDiagonal()) {}
 
 PositionResidual PositionResidual::Relative(const Eigen::Vector3d& z, const Eigen::Vector3d& l_B,
                                             const Eigen::Vector3d& sigma, bool in_b_frame) {
@@ -27,9 +27,9 @@ bool PositionResidual::Evaluate(const NavState* const* x, double* residual, doub
     if (in_b_frame_) F = x[1]->R_WB().transpose();
   }
   const Eigen::Vector3d e = F * w;
-  const auto S = inv_sigma_.asDiagonal();
+  const Eigen::Matrix3d& S = W_;
   Eigen::Map<Eigen::Vector3d> res(residual);
-    res = S * (e - z_);
+  res = S * (e - z_);
   if (!J) return true;
   if (J[0]) {
     Eigen::Map<RowJ> j(J[0]);

@@ -21,13 +21,16 @@ class PositionResidual final : public StateResidual {
   /// Relative to a second body; in_b_frame: z is expressed in b's body frame.
   static PositionResidual Relative(const Eigen::Vector3d& z, const Eigen::Vector3d& l_B,
                                    const Eigen::Vector3d& sigma, bool in_b_frame);
+  /// Whitens by a full square-root information W (W^T W = C^-1) instead of 1/sigma.
+  void SetSqrtInformation(const Eigen::Matrix3d& W) { W_ = W; }
   int Dimension() const override { return 3; }
   int NumStates() const override { return relative_ ? 2 : 1; }
   bool Evaluate(const NavState* const* states, double* residual,
                 double* const* jacobians) const override;
 
  private:
-  Eigen::Vector3d z_, l_B_, inv_sigma_;
+  Eigen::Vector3d z_, l_B_;
+  Eigen::Matrix3d W_;
   bool relative_ = false, in_b_frame_ = false;
 };
 

@@ -23,6 +23,7 @@ data:
     /imu/data: {type: imu}
     /husky_velocity_controller/odom: {type: velocity}     # field twist.twist.linear (body frame)
     /odom_position: {type: position, field: pose.pose.position, frame_id: odom}
+    /imu/orientation: {ros_topic: /imu/data, type: orientation}   # a second stream of one bag topic
 ```
 
 **Type mapping.** Each topic's ROS type is read from the bag; `type:` chooses the Kestrel
@@ -32,11 +33,19 @@ produce.
 
 )" + kestrel::rosbag_source::ConversionTableMarkdown() +
                   R"(
-`sensor_msgs/NavSatFix` is refused: a fix is geodetic (latitude, longitude, altitude) and
-Kestrel positions are metres in a local frame; convert fixes to a local frame (e.g. ENU about a
-chosen origin, as `geometry_msgs/PointStamped`) before recording or in a preprocessing step.
+`sensor_msgs/NavSatFix` gives `geodetic` measurements (latitude, longitude, altitude); the
+`gnss_position` factor converts them to the local world frame (GeographicLib).
 
-**Frames.** Values are passed on as they are in the message: no transforms are applied.
+**Streams.** Each key of `topics:` is a stream the pipeline consumes; it reads the bag topic of
+the same name, or the one `ros_topic:` names, so that one bag topic can give several streams
+(a `sensor_msgs/Imu`'s rates as `imu` and its attitude as `orientation`).
+
+**Frames.** Values are passed on as they are in the message: no transforms are applied here.
+For the types that are in a sensor's frame (`imu` and `orientation` from `sensor_msgs/Imu`,
+Odometry `velocity`) the message's frame id goes with the measurement, and the engine checks it
+against the consumer's `sensor_frame:` (or the body's frame when it names none): a frame
+without its declared transform is an error that says which transform to declare
+(docs/pipeline.md, "Frames and extrinsics").
 Positions and poses are taken to be in the pipeline's world frame (their `header.frame_id`);
 an IMU is in its own frame; `nav_msgs/Odometry` velocity is `twist.twist.linear`, which ROS
 defines in the **child frame** (`child_frame_id`, the body), so consume it with
@@ -86,6 +95,8 @@ read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
       .Optional();
   topic.Enum("stamp", {"header", "receive"}, "this topic's stamp (default: the source's `stamp`)").Optional();
   topic.String("frame_id", "if set, every message's frame id must be this").Optional();
+  topic.String("ros_topic", "the bag topic to read (default: the key); several keys may read one bag topic, e.g. an "
+               "Imu's rates and its orientation as two streams").Optional();
   d.schema.Path("file", "the ROS1 bag (relative to the pipeline file)");
   d.schema.Enum("stamp", {"header", "receive"}, "header.stamp of each message, or the bag's receive time")
       .Default("header");
@@ -93,7 +104,7 @@ read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
       .Default(0.5)
       .Min(0)
       .Max(kestrel::rosbag_source::kMaxReorderWindowS);
-  d.schema.Map("topics", topic, "topic name -> {type, field, stamp, frame_id}");
+  d.schema.Map("topics", topic, "stream name -> {type, field, stamp, frame_id, ros_topic}");
   d.make_source = [](const kestrel::SourceSetup& s) {
     return std::make_unique<kestrel::rosbag_source::RosbagSource>(s);
   };

@@ -7,6 +7,7 @@
 #include <nav_msgs/Odometry.h>
 #include <rosbag/message_instance.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float32.h>
@@ -82,6 +83,39 @@ Decoded ImuToImu(const rosbag::MessageInstance& m) {
     c.bottomRightCorner(3, 3) = RowMajor(p->angular_velocity_covariance, 3);
     d.covariance = c;
   }
+  return d;
+}
+
+// The IMU's own attitude estimate, R_W<-imu_frame. ROS: orientation_covariance[0] = -1 means the
+// device gives no orientation: then the quaternion is zero (the factor skips it).
+Decoded ImuToOrientation(const rosbag::MessageInstance& m) {
+  auto p = Instantiate<sensor_msgs::Imu>(m);
+  Decoded d;
+  SetHeader(p->header, &d);
+  d.values.resize(4);
+  if (p->orientation_covariance[0] == -1.0) {
+    d.values.setZero();
+    return d;
+  }
+  d.values << p->orientation.x, p->orientation.y, p->orientation.z, p->orientation.w;
+  if (CovarianceGiven(p->orientation_covariance)) d.covariance = RowMajor(p->orientation_covariance, 3);
+  return d;
+}
+
+// A GNSS fix. No fix: the position fields are often NaN, so they are zeroed and the status says why.
+Decoded NavSatFixToGeodetic(const rosbag::MessageInstance& m) {
+  auto p = Instantiate<sensor_msgs::NavSatFix>(m);
+  Decoded d;
+  SetHeader(p->header, &d);
+  d.values = Vec3(p->latitude, p->longitude, p->altitude);
+  switch (p->status.status) {
+    case sensor_msgs::NavSatStatus::STATUS_FIX: d.label = "fix"; break;
+    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX: d.label = "sbas_fix"; break;
+    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX: d.label = "gbas_fix"; break;
+    default: d.label = "no_fix"; d.values.setZero(); return d;
+  }
+  if (p->position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN)
+    d.covariance = RowMajor(p->position_covariance, 3);
   return d;
 }
 
@@ -205,7 +239,14 @@ const std::vector<Conversion>& Conversions() {
   static const std::vector<Conversion> table = {
       {"sensor_msgs/Imu", "imu", "linear_acceleration+angular_velocity", true,
        "6x6, block-diagonal of the two 3x3 covariances (only when both are given)",
-       "IMU frame (header.frame_id); `orientation` is not read", &ImuToImu, &Md5<sensor_msgs::Imu>},
+       "IMU frame (header.frame_id)", &ImuToImu, &Md5<sensor_msgs::Imu>, true},
+      {"sensor_msgs/Imu", "orientation", "orientation", true,
+       "3x3 orientation_covariance (orientation_covariance[0] = -1: no orientation, the quaternion is zeroed)",
+       "R_W<-IMU frame (header.frame_id) of the device's own filter", &ImuToOrientation, &Md5<sensor_msgs::Imu>, true},
+      {"sensor_msgs/NavSatFix", "geodetic", "latitude+longitude+altitude", true,
+       "3x3 position_covariance (east, north, up), unless its type is unknown",
+       "the antenna (header.frame_id); status in the label (no_fix: the fields are zeroed)", &NavSatFixToGeodetic,
+       &Md5<sensor_msgs::NavSatFix>},
       {"geometry_msgs/PointStamped", "position", "point", true, "", "header.frame_id is the world frame",
        &PointToPosition, &Md5<geometry_msgs::PointStamped>},
       {"geometry_msgs/PoseStamped", "pose", "pose", true, "", "header.frame_id is the world frame",
@@ -225,7 +266,7 @@ const std::vector<Conversion>& Conversions() {
        "header.frame_id (e.g. `odom`)", &OdomToPosition, &Md5<nav_msgs::Odometry>},
       {"nav_msgs/Odometry", "velocity", "twist.twist.linear", true, "3x3 linear block of the twist covariance",
        "**child (body) frame** (child_frame_id, e.g. `base_link`): use `frame: body` in the velocity factor",
-       &OdomToVelocity, &Md5<nav_msgs::Odometry>},
+       &OdomToVelocity, &Md5<nav_msgs::Odometry>, true},
       {"geometry_msgs/TwistStamped", "velocity", "twist.linear", true, "", "header.frame_id",
        &TwistToVelocity, &Md5<geometry_msgs::TwistStamped>},
       {"sensor_msgs/Range", "range", "range", true, "", "sensor frame; min_range/max_range are not applied",
@@ -270,13 +311,7 @@ std::vector<std::string> SupportedRosTypes() {
   return out;
 }
 
-std::string RefusedReason(const std::string& ros_type) {
-  if (ros_type == "sensor_msgs/NavSatFix")
-    return "a fix is geodetic (latitude, longitude, altitude) while Kestrel positions are metres in a local "
-           "frame, and this source does not convert between them; convert the fixes to a local frame first "
-           "(e.g. a geometry_msgs/PointStamped topic in ENU metres about a chosen origin)";
-  return "";
-}
+std::string RefusedReason(const std::string& /*ros_type*/) { return ""; }
 
 std::string ConversionTableMarkdown() {
   std::string s =

@@ -39,6 +39,10 @@ struct Conversion {
   Decoded (*decode)(const rosbag::MessageInstance&) = nullptr;
   /// md5sum of this build's message definition, compared with the bag's connection.
   const char* (*md5sum)() = nullptr;
+  /// The frame id names the frame the values are in (a sensor's or the body's,
+  /// not the world): it goes to Measurement::frame_id for the engine's check
+  /// against the consumer's sensor_frame.
+  bool sensor_frame = false;
 };
 
 /// Every supported conversion; the first of a (ros_type, kestrel_type) pair is its default field.

@@ -108,7 +108,8 @@ struct Later {
 
 struct RosbagSource::Impl {
   struct Topic {
-    std::string name;
+    std::string name;       ///< the stream's name (the topic the pipeline sees)
+    std::string bag_topic;  ///< the bag topic it reads (ros_topic:, default the name)
     int rank = 0;  ///< position in name order
     const Conversion* conv = nullptr;
     bool use_header = true;
@@ -123,7 +124,7 @@ struct RosbagSource::Impl {
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
   bool started = false, exhausted = false;
-  std::map<std::string, Topic> topics;
+  std::map<std::string, std::vector<Topic>> topics;  ///< bag topic -> the streams read from it
   std::priority_queue<Pending, std::vector<Pending>, Later> heap;
   std::optional<Time> newest;         ///< newest stamp read so far
   std::optional<Time> last_released;  ///< stamp of the last delivered measurement
@@ -132,7 +133,8 @@ struct RosbagSource::Impl {
   long read = 0;  ///< messages read from the bag (all topics)
 
   [[noreturn]] void Fail(const Topic& t, const std::string& what) const {
-    throw DataError(path + ": topic '" + t.name + "' message " + std::to_string(t.index) + ": " + what);
+    const std::string topic = t.bag_topic == t.name ? "'" + t.name + "'" : "'" + t.bag_topic + "' (stream '" + t.name + "')";
+    throw DataError(path + ": topic " + topic + " message " + std::to_string(t.index) + ": " + what);
   }
 
   /// Reads and converts the next bag message; false at the end of the bag.
@@ -152,7 +154,12 @@ struct RosbagSource::Impl {
     const rosbag::MessageInstance& mi = *it;
     auto found = topics.find(mi.getTopic());
     if (found == topics.end()) return true;  // the query selects configured topics only
-    Topic& t = found->second;
+    for (Topic& t : found->second) Convert(mi, t);
+    return true;
+  }
+
+  /// Converts one bag message for one configured stream and queues it.
+  void Convert(const rosbag::MessageInstance& mi, Topic& t) {
     ++t.index;
     if (mi.getDataType() != t.conv->ros_type)
       Fail(t, "message type is " + mi.getDataType() + ", the topic was configured as " + t.conv->ros_type);
@@ -169,6 +176,7 @@ struct RosbagSource::Impl {
     m.covariance = std::move(d.covariance);
     m.label = std::move(d.label);
     m.origin = path + ":" + t.name + "#" + std::to_string(t.index);
+    if (t.conv->sensor_frame) m.frame_id = StripSlash(d.frame_id);
     const ros::Time& rt = mi.getTime();
     if (t.use_header && d.header_stamp) {
       if (*d.header_stamp == 0) Fail(t, "header.stamp is 0 (not set by the publisher); use `stamp: receive` for this topic");
@@ -183,6 +191,11 @@ struct RosbagSource::Impl {
                     std::to_string(m.values[k]) + " (NaN/Inf not allowed)");
       }
     if (m.covariance && !m.covariance->allFinite()) Fail(t, "the covariance has NaN/Inf entries");
+    if (m.type == "orientation") {
+      const double n = m.values.norm();
+      if (n != 0.0 && std::abs(n - 1.0) > 1e-3)
+        Fail(t, "orientation is not a unit quaternion (norm " + std::to_string(n) + ")");
+    }
     if (m.type == "pose") {
       const double n = m.values.tail<4>().norm();
       if (std::abs(n - 1.0) > 1e-3)
@@ -204,7 +217,6 @@ struct RosbagSource::Impl {
                   " s); increase reorder_window_s");
     if (!newest || m.stamp > *newest) newest = m.stamp;
     heap.push({std::move(m), t.rank, seq++});
-    return true;
   }
 };
 
@@ -255,11 +267,14 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
   DiagnosticSink sink;
   const bool header_default = p.String("stamp") == "header";
   std::vector<std::string> selected;
-  for (const auto& [name, tp] : cfg) {
+  int rank = 0;
+  for (const auto& [stream, tp] : cfg) {
     const std::string& ktype = tp->String("type");
+    const std::string name = tp->Has("ros_topic") ? tp->String("ros_topic") : stream;
     auto b = in_bag.find(name);
     if (b == in_bag.end()) {
-      sink.Add(tp->where(), tp->key_path(),
+      sink.Add(tp->Has("ros_topic") ? tp->Where("ros_topic") : tp->where(),
+               tp->Has("ros_topic") ? tp->KeyPath("ros_topic") : tp->key_path(),
                "topic '" + name + "' is not in " + I.path + "; the bag has: " + listing());
       continue;
     }
@@ -305,8 +320,9 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
       continue;
     }
     Impl::Topic t;
-    t.name = name;
-    t.rank = static_cast<int>(I.topics.size());  // cfg is a std::map: name order
+    t.name = stream;
+    t.bag_topic = name;
+    t.rank = rank++;  // cfg is a std::map: stream name order
     t.conv = conv;
     t.use_header = conv->has_header && (tp->Has("stamp") ? tp->String("stamp") == "header" : header_default);
     if (tp->Has("frame_id")) {
@@ -314,9 +330,9 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
         sink.Add(tp->Where("frame_id"), tp->KeyPath("frame_id"), ros_type + " has no header (no frame_id to check)");
       t.frame_id = tp->String("frame_id");
     }
-    I.topics[name] = t;
-    selected.push_back(name);
-    topics_.push_back({name, ktype, I.path});
+    if (I.topics[name].empty()) selected.push_back(name);
+    I.topics[name].push_back(t);
+    topics_.push_back({stream, ktype, I.path});
   }
   sink.ThrowIfAny();
   try {
@@ -344,8 +360,8 @@ std::optional<Measurement> RosbagSource::Next() {
     if (I.exhausted) return std::nullopt;
     if (!I.ReadOne()) {
       I.exhausted = true;
-      for (const auto& [name, t] : I.topics)
-        if (t.index < 0) throw DataError(I.path + ": topic '" + name + "' has no messages");
+      for (const auto& [name, streams] : I.topics)
+        if (streams.front().index < 0) throw DataError(I.path + ": topic '" + name + "' has no messages");
     }
   }
 }

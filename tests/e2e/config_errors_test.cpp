@@ -65,7 +65,7 @@ TEST_F(ConfigErrors, AllPluginParameterErrorsAtOnce) {
 TEST_F(ConfigErrors, MissingRequiredParameter) {
   auto r = Validate(Base() + "factors:\n  pos: {plugin: position_prior, body: uav, topic: /pos}\n");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find(P() + ":14:8: factors.pos.sigma: required vector[3] or number is missing (m)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(P() + ":14:8: factors.pos.sigma: give sigma (m), or sigma_from: message to use each message's covariance"), std::string::npos) << r.output;
 }
 
 TEST_F(ConfigErrors, UnknownPluginAndWrongRole) {

@@ -301,6 +301,7 @@ class FakeContext final : public FactorContext {
   const StateList& States(int) const override { return state_list; }
   int BodyId(const std::string&) const override { return 0; }
   void Warn(const std::string& message) override { warnings.push_back(message); }
+  std::optional<Eigen::Vector3d> AngularRate(int, kestrel::Time) const override { return std::nullopt; }
 
   std::vector<Added> added;
   std::vector<std::string> skipped;
@@ -546,6 +547,67 @@ TEST(ImuMotionModel, RelinearizeWhenTheBiasMoves) {
   EXPECT_LE(model.samples().front().stamp, t[1]);
   EXPECT_GT(model.samples().front().stamp, t[1] - FromSeconds(0.005));
   EXPECT_NE(model.Predictor(t[1], t[2], truth[1]), nullptr);
+}
+
+}  // namespace
+}  // namespace kestrel::imu
+
+namespace kestrel::imu {
+namespace {
+
+// An IMU mounted rotated and away from the body origin (the robot_localization
+// bag's base_link -> imu_link) on a body turning at a constant rate (so the
+// neglected angular-acceleration term is zero): with the sensor frame the
+// factor on the true body states is as small as for an aligned IMU.
+TEST(ImuMotionModel, SensorFrameTakesSamplesToTheBodyOrigin) {
+  testing::SmoothScenario::Axis x{0, 3, 0.1, 0, 0, 0, 0, 0}, y{0, 2, 0.15, 0.5, 0, 0, 0, 0}, z{}, roll{}, pitch{},
+      yaw{0, 0, 0, 0, 0, 0, 0, 0.8};
+  const testing::SmoothScenario s(x, y, z, roll, pitch, yaw);
+  SensorFrame f;
+  f.name = "imu_link";
+  f.q_BS = Eigen::Quaterniond(so3::FromRollPitchYaw(M_PI / 2, 0, -M_PI / 2));
+  f.t_BS = Vector3d(0, -0.3, 0.52);
+  const Eigen::Matrix3d R_SB = f.R_BS().transpose();
+  auto run = [&](bool with_frame) {
+    ImuMotionOptions o = Options();
+    if (with_frame) o.sensor_frame = f;
+    ImuMotionModel model(o);
+    for (int k = 0; k < 400; ++k) {
+      const double t = k / 200.0;
+      const Eigen::Matrix<double, 6, 1> m = s.Imu(t, kGravity);
+      const Vector3d w = m.tail<3>();
+      model.OnMeasurement(ImuMeasurement(FromSeconds(t), R_SB * (m.head<3>() + w.cross(w.cross(f.t_BS))), R_SB * w));
+    }
+    FakeContext ctx;
+    const Time t_a = FromSeconds(0.3), t_b = FromSeconds(1.4);
+    ctx.estimates[0] = s.State(ToSeconds(t_a));
+    ctx.estimates[1] = s.State(ToSeconds(t_b));
+    model.OnNewState({{0, 0}, t_a}, {{0, 1}, t_b}, ctx);
+    const auto& imu = dynamic_cast<const ImuFactor&>(*ctx.added.at(0).residual);
+    const std::optional<Vector3d> rate = model.AngularRate(FromSeconds(1.0), ctx.estimates[0]);
+    EXPECT_TRUE(rate);
+    if (with_frame && rate) EXPECT_LT((*rate - Vector3d(0, 0, 0.8)).norm(), 1e-12);
+    return Vector9d(imu.UnwhitenedResidual(ctx.estimates[0], ctx.estimates[1]));
+  };
+  const Vector9d r = run(true);
+  EXPECT_LT(r.segment<3>(0).norm(), 1e-9);  // the rate is constant: no ZOH error in rotation
+  EXPECT_LT(r.segment<3>(3).norm(), 5e-3);
+  EXPECT_LT(r.segment<3>(6).norm(), 2e-3);
+  const Vector9d wrong = run(false);
+  EXPECT_GT(wrong.segment<3>(0).norm(), 0.5);
+  EXPECT_GT(wrong.segment<3>(3).norm(), 5.0);
+}
+
+TEST(ImuMotionModel, AngularRateIsTheHeldSampleMinusTheBias) {
+  ImuMotionModel model(Options());
+  model.OnMeasurement(ImuMeasurement(1000, Vector3d(0, 0, 9.81), Vector3d(0.1, 0.2, 0.3)));
+  model.OnMeasurement(ImuMeasurement(2000, Vector3d(0, 0, 9.81), Vector3d(0.4, 0.5, 0.6)));
+  NavState x;
+  x.bg = Vector3d(0.01, 0.02, 0.03);
+  EXPECT_FALSE(model.AngularRate(999, x));
+  EXPECT_LT((*model.AngularRate(1500, x) - Vector3d(0.09, 0.18, 0.27)).norm(), 1e-15);
+  EXPECT_LT((*model.AngularRate(2000, x) - Vector3d(0.39, 0.48, 0.57)).norm(), 1e-15);
+  EXPECT_FALSE(model.AngularRate(2001, x));
 }
 
 }  // namespace

@@ -394,12 +394,13 @@ TEST_F(RosbagSourceTest, ConfigurationErrorsNameTheBagAndTopic) {
 
   e = ErrorOf("file: all.bag\ntopics:\n  /int: {type: scalar}\n");
   EXPECT_NE(e.find("is std_msgs/Int32, which this source does not read; supported ROS types: sensor_msgs/Imu, "
-                   "geometry_msgs/PointStamped"),
+                   "sensor_msgs/NavSatFix, geometry_msgs/PointStamped"),
             std::string::npos)
       << e;
 
   e = ErrorOf("file: all.bag\ntopics:\n  /fix: {type: position}\n");
-  EXPECT_NE(e.find("is sensor_msgs/NavSatFix, which cannot produce position: a fix is geodetic"), std::string::npos)
+  EXPECT_NE(e.find("is sensor_msgs/NavSatFix, which cannot produce position; it can produce: geodetic"),
+            std::string::npos)
       << e;
 
   e = ErrorOf("file: all.bag\ntopics:\n  /imu: {type: imu, frame_id: base_link}\n");
@@ -522,9 +523,39 @@ TEST_F(RosbagSourceTest, RealBagRobotLocalizationTest1) {
         << FormatSeconds(*first);
     if (stamp == "receive") EXPECT_EQ(*first, Time(1432235498025043042));
   }
+  // One bag topic, two streams (rates and the device's attitude), and the GPS fixes as geodetic.
+  {
+    auto s = Open("file: " + bag + "\ntopics:\n  /imu/data: {type: imu}\n"
+                  "  /imu/orientation: {ros_topic: /imu/data, type: orientation}\n  /fix: {type: geodetic}\n");
+    std::map<std::string, long> count;
+    std::map<std::string, Measurement> first;
+    while (auto m = s->Next()) {
+      if (!count[m->topic]++) first[m->topic] = *m;
+    }
+    EXPECT_EQ(count["/imu/data"], 11865);
+    EXPECT_EQ(count["/imu/orientation"], 11865);
+    EXPECT_EQ(count["/fix"], 989);
+    EXPECT_EQ(first["/imu/data"].frame_id, "imu_link");
+    EXPECT_EQ(first["/imu/orientation"].frame_id, "imu_link");
+    EXPECT_EQ(first["/imu/orientation"].stamp, first["/imu/data"].stamp);
+    EXPECT_NEAR(first["/imu/orientation"].values.norm(), 1.0, 1e-3);
+    ASSERT_TRUE(first["/imu/orientation"].covariance);
+    EXPECT_NEAR((*first["/imu/orientation"].covariance)(0, 0), 1.225e-3, 1e-9);  // SOURCE.md
+    // SOURCE.md: starts at lat 42.375812, lon -71.147395, alt 7.3 m; covariance diag(0.81, 0.81, 3.24), type 1.
+    const Measurement& fix = first["/fix"];
+    EXPECT_NEAR(fix.values(0), 42.375812, 1e-6);
+    EXPECT_NEAR(fix.values(1), -71.147395, 1e-6);
+    EXPECT_NEAR(fix.values(2), 7.3, 0.05);
+    ASSERT_TRUE(fix.covariance);
+    EXPECT_NEAR((*fix.covariance)(2, 2), 3.24, 1e-9);
+    EXPECT_EQ(fix.label, "sbas_fix");  // status 1 (STATUS_SBAS_FIX) throughout
+    EXPECT_EQ(fix.frame_id, "");  // a fix is not in a sensor frame the engine checks
+  }
   std::string e = ErrorOf("file: " + bag + "\ntopics:\n  /fix: {type: position}\n");
   EXPECT_NE(e.find("/fix' in " + bag + " is sensor_msgs/NavSatFix, which cannot produce position"), std::string::npos)
       << e;
+  e = ErrorOf("file: " + bag + "\ntopics:\n  /o: {ros_topic: /imu/dat, type: orientation}\n");
+  EXPECT_NE(e.find("data.topics./o.ros_topic: topic '/imu/dat' is not in " + bag), std::string::npos) << e;
   e = ErrorOf("file: " + bag + "\ntopics:\n  /odom: {type: velocity}\n");
   EXPECT_NE(e.find("the bag has: /fix (sensor_msgs/NavSatFix, 989 messages), /husky_velocity_controller/odom "
                    "(nav_msgs/Odometry, 3952 messages), /imu/data (sensor_msgs/Imu, 11865 messages)"),
@@ -621,8 +652,9 @@ TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
   auto csv_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + example + " --set data.dir=" +
                                   dir_.File("data") + " -o " + dir_.File("out_csv"));
   ASSERT_EQ(csv_run.exit_code, 0) << csv_run.output;
-  auto bag_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_.File("pipeline_bag.yaml") + " -o " +
-                                  dir_.File("out_bag"));
+  // The bag's IMU messages say frame 'imu': the body frame is the IMU's (declared, as the engine asks).
+  auto bag_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_.File("pipeline_bag.yaml") +
+                                  " --set bodies.uav.frame=imu -o " + dir_.File("out_bag"));
   ASSERT_EQ(bag_run.exit_code, 0) << bag_run.output;
 
   auto ta = ReadRows(dir_.File("out_csv/trajectory_uav.tum"));

@@ -106,6 +106,12 @@ class FactorContext {
   /// (check `plausibility`, subject the calling instance), printed and in
   /// summary.json; `--strict` fails on it. Say what was seen and what to check.
   virtual void Warn(const std::string& message) = 0;
+
+  /// The angular rate (rad/s, body frame) of a body at time t from its motion
+  /// model (MotionModel::AngularRate at the current estimate of the state
+  /// before t); empty when the body has no motion model that knows it or t is
+  /// outside its data.
+  virtual std::optional<Eigen::Vector3d> AngularRate(int body, Time t) const = 0;
 };
 
 }  // namespace kestrel

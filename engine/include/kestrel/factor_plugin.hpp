@@ -2,12 +2,14 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "kestrel/factor_context.hpp"
 #include "kestrel/measurement.hpp"
 #include "kestrel/params.hpp"
+#include "kestrel/sensor_frame.hpp"
 
 namespace kestrel {
 
@@ -19,6 +21,10 @@ struct FactorSetup {
   std::vector<std::string> bodies;  ///< bodies it acts on, as configured (`body` or `between`)
   std::vector<int> body_ids;        ///< the same, as engine body ids
   Params params;                    ///< validated against the plugin's schema
+  /// The instance's `sensor_frame:` resolved to one of its bodies' frames;
+  /// empty when it names none (the measurements are in the body frame). Only
+  /// plugins with PluginDescriptor::takes_sensor_frame get one.
+  std::optional<SensorFrame> sensor_frame;
 };
 
 class FactorPlugin {

@@ -23,6 +23,10 @@ struct Measurement {
   std::optional<Eigen::MatrixXd> covariance;  ///< of `values`, when the source has it
   std::string label;        ///< text-valued types only (type "mode": the mode string)
   std::string origin;       ///< where it came from, for messages: "imu.csv:42"
+  /// The sensor frame the values are in, when the source knows it (a ROS
+  /// message's header.frame_id for sensor-frame types); "" otherwise. The
+  /// engine checks it against the consumer's `sensor_frame:`.
+  std::string frame_id;
 };
 
 /// A standard measurement type: a name and the ordered field names of its value
@@ -35,7 +39,7 @@ struct MeasurementType {
   std::string label_field;  ///< name of the text field ("" when the type has none)
 };
 
-/// Every type Kestrel defines (imu, position, pose, velocity, range, scalar, flag, mode).
+/// Every type Kestrel defines (imu, position, pose, orientation, velocity, range, scalar, flag, mode).
 const std::vector<MeasurementType>& MeasurementTypes();
 
 /// nullptr when `name` is not a registered type.

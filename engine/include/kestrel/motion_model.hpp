@@ -3,12 +3,14 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "kestrel/factor_context.hpp"
 #include "kestrel/measurement.hpp"
 #include "kestrel/nav_state.hpp"
 #include "kestrel/params.hpp"
+#include "kestrel/sensor_frame.hpp"
 
 namespace kestrel {
 
@@ -28,6 +30,9 @@ struct MotionSetup {
   std::string topic;   ///< e.g. the IMU topic
   std::string topic_type;
   Params params;
+  /// `sensor_frame:` of the motion section resolved to the body's frame
+  /// (e.g. the IMU's mounting); empty when the measurements are in the body frame.
+  std::optional<SensorFrame> sensor_frame;
 };
 
 class MotionModel {
@@ -53,6 +58,14 @@ class MotionModel {
   /// returns true when the problem should be solved again (e.g. IMU biases moved
   /// far from the preintegration point). Default: nothing to do.
   virtual bool Relinearize(const FactorContext& /*ctx*/) { return false; }
+
+  /// The body's angular rate (rad/s, body frame) at time t as the model's
+  /// data gives it, corrected with the state estimate `x` (e.g. the measured
+  /// rate minus the gyro bias), for factors whose sensors sit away from the
+  /// body origin (omega x r). Default: not known.
+  virtual std::optional<Eigen::Vector3d> AngularRate(Time /*t*/, const NavState& /*x*/) const {
+    return std::nullopt;
+  }
 };
 
 }  // namespace kestrel

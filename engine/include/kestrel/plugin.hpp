@@ -44,7 +44,7 @@
 /// breaks binary compatibility (layout of a struct a plugin sees, a virtual
 /// function added, removed or changed, a changed meaning); see docs/plugin-guide.md.
 #ifndef KESTREL_PLUGIN_API_VERSION
-#define KESTREL_PLUGIN_API_VERSION 3
+#define KESTREL_PLUGIN_API_VERSION 4
 #endif
 
 namespace kestrel {
@@ -72,6 +72,10 @@ struct PluginDescriptor {
   std::string description;
   ParamSchema schema;   ///< every parameter the plugin takes
   std::vector<std::string> accepted_types;  ///< measurement types it consumes (factor, motion)
+  /// The plugin applies FactorSetup/MotionSetup::sensor_frame. Instances of a
+  /// plugin without it may not name a `sensor_frame:` (a transform the plugin
+  /// would ignore is an error, not a silently wrong answer).
+  bool takes_sensor_frame = false;
   /// Set the one factory that matches the role.
   FactorFactory make_factor;
   MotionFactory make_motion;
@@ -88,7 +92,8 @@ inline std::uint64_t PluginLayoutFingerprint() {
                                  sizeof(ParamSpec),   sizeof(Params),          sizeof(NavState),
                                  sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
                                  sizeof(SourceSetup), sizeof(TopicInfo),       sizeof(PluginDescriptor),
-                                 sizeof(Error),       sizeof(ConfigError),     sizeof(Diagnostic)};
+                                 sizeof(Error),       sizeof(ConfigError),     sizeof(Diagnostic),
+                                 sizeof(SensorFrame)};
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
   for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
   return h;

@@ -9,6 +9,12 @@ const std::vector<MeasurementType>& MeasurementTypes() {
       {"position", {"x", "y", "z"}, "position (m) in the world frame"},
       {"pose", {"x", "y", "z", "qx", "qy", "qz", "qw"},
        "position (m) and attitude quaternion R_WB (Hamilton, x y z w) in the world frame"},
+      {"orientation", {"qx", "qy", "qz", "qw"},
+       "attitude quaternion R_WS of the sensor frame in the world frame (Hamilton, x y z w); covariance 3x3 "
+       "about the sensor's axes"},
+      {"geodetic", {"lat", "lon", "alt"},
+       "latitude and longitude (deg), altitude above the WGS-84 ellipsoid (m); covariance 3x3 east, north, up (m^2); "
+       "the fix status in Measurement::label (no_fix, fix, sbas_fix, gbas_fix) when the source has it"},
       {"velocity", {"vx", "vy", "vz"}, "velocity (m/s); frame set by the consuming plugin"},
       {"range", {"range"}, "distance (m)"},
       {"scalar", {"value"}, "one number; unit set by the consuming plugin"},

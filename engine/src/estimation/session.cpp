@@ -98,7 +98,8 @@ void Session::Prepare() {
                  "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" +
                      bc.motion->plugin->d().name + "' accepts " + Join(bc.motion->plugin->d().accepted_types));
       if (t) {
-        MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params};
+        MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params,
+                       bc.motion->sensor_frame.resolved};
         try {
           br.motion = bc.motion->plugin->d().make_motion(ms);
         } catch (const ConfigError& e) {
@@ -128,6 +129,7 @@ void Session::Prepare() {
     fs.bodies = fc.bodies;
     for (const auto& b : fc.bodies) fs.body_ids.push_back(pipeline_.BodyIndex(b));
     fs.params = fc.params;
+    fs.sensor_frame = fc.sensor_frame.resolved;
     if (!d.accepted_types.empty()) {
       if (fc.topic.empty()) {
         sink.Add(fc.where, key + ".topic", "plugin '" + d.name + "' needs a topic of type " + Join(d.accepted_types));
@@ -218,6 +220,8 @@ void Session::Deliver(const Measurement& m) {
     switch (c.kind) {
       case Consumer::kMotion: {
         BodyRuntime& br = bodies_[c.index];
+        if (!m.frame_id.empty() && br.cfg->motion->plugin->d().takes_sensor_frame)
+          CheckFrameId(m, br.cfg->motion->sensor_frame, {br.cfg->name}, "bodies." + br.cfg->name + ".motion");
         if (!br.started) {
           br.started = true;
           br.next_stamp = m.stamp + br.period;
@@ -229,6 +233,9 @@ void Session::Deliver(const Measurement& m) {
         break;
       }
       case Consumer::kFactor:
+        if (!m.frame_id.empty() && instances_[c.index].cfg->plugin->d().takes_sensor_frame)
+          CheckFrameId(m, instances_[c.index].cfg->sensor_frame, instances_[c.index].cfg->bodies,
+                       "factors." + instances_[c.index].cfg->name);
         ++stats_[c.index].measurements;
         current_instance_ = c.index;
         instances_[c.index].plugin->OnMeasurement(m, *this);

@@ -81,6 +81,7 @@ class Session final : public FactorContext, public EstimatorHost {
   const StateList& States(int body) const override { return graph_.States(body); }
   int BodyId(const std::string& name) const override { return pipeline_.BodyIndex(name); }
   void Warn(const std::string& message) override;
+  std::optional<Eigen::Vector3d> AngularRate(int body, Time t) const override;
 
  private:
   struct BodyRuntime {
@@ -95,6 +96,11 @@ class Session final : public FactorContext, public EstimatorHost {
     std::vector<int> followers;
     NavState initial_value;  ///< of the first state, before any solve
   };
+  /// Refuses a measurement whose frame_id is not the frame its consumer
+  /// expects (the sensor_frame, or the body's frame when none is named).
+  void CheckFrameId(const Measurement& m, const SensorFrameConfig& sf, const std::vector<std::string>& bodies,
+                    const std::string& consumer) const;
+
   struct Instance {
     const FactorConfig* cfg = nullptr;
     std::unique_ptr<FactorPlugin> plugin;

@@ -105,13 +105,16 @@ json Root(const PluginRegistry& registry, bool strict) {
       {"enabled", {{"type", "boolean"}, {"default", true}}},
       {"robust", robust},
       {"gate", gate},
-      {"association", {{"enum", {"exact", "nearest"}}, {"default", "exact"}}}};
-  json motion_engine = {{"topic", {{"type", "string"}, {"description", "the motion model's topic"}}}};
+      {"association", {{"enum", {"exact", "nearest"}}, {"default", "exact"}}},
+      {"sensor_frame", {{"type", "string"}, {"description", "the frame the measurements are in (frames:)"}}}};
+  json motion_engine = {{"topic", {{"type", "string"}, {"description", "the motion model's topic"}}},
+                        {"sensor_frame", {{"type", "string"}, {"description", "the frame the IMU is in (frames:)"}}}};
   json body = {
       {"type", "object"},
       {"additionalProperties", false},
       {"properties",
-       {{"kind", {{"enum", {"nav", "position"}}, {"default", "nav"}}},
+       {{"frame", {{"type", "string"}, {"description", "the body frame's name (default: the body's name)"}}},
+        {"kind", {{"enum", {"nav", "position"}}, {"default", "nav"}}},
         {"motion", PluginSectionSchema(registry, PluginRole::kMotionModel, "plugin", motion_engine, strict)},
         {"states", ParamsJsonSchema(StatesSchema(), strict)},
         {"truth", {{"type", "string"}, {"description", "truth topic (type pose)"}}},
@@ -128,6 +131,7 @@ json Root(const PluginRegistry& registry, bool strict) {
         {"plugin_paths", string_or_list},
         {"data", PluginSectionSchema(registry, PluginRole::kDataSource, "source", json::object(), strict)},
         {"frame", {{"enum", {"enu", "ned"}}, {"default", "enu"}}},
+        {"frames", {{"type", "object"}, {"additionalProperties", ParamsJsonSchema(FrameTree::EntrySchema(), strict)}}},
         {"bodies", {{"type", "object"}, {"additionalProperties", body}}},
         {"estimator", ParamsJsonSchema(EstimatorSchema(), strict)},
         {"factors", {{"type", "object"},

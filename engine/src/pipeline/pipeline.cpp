@@ -147,7 +147,7 @@ ParamSchema StatesSchema() {
 
 const std::vector<std::string>& FactorReservedKeys() {
   static const std::vector<std::string> keys = {"plugin", "topic", "body", "between", "enabled",
-                                                "robust", "gate", "association"};
+                                                "robust", "gate", "association", "sensor_frame"};
   return keys;
 }
 
@@ -177,6 +177,39 @@ namespace {
 
 std::string ScalarOr(const Node* n, const std::string& fallback) {
   return n && n->IsScalar() ? n->scalar : fallback;
+}
+
+void ReadSensorFrame(const Node& section, const std::string& path, DiagnosticSink& sink, SensorFrameConfig* out) {
+  const Node* n = section.Find("sensor_frame");
+  if (!n || n->IsNull()) return;
+  if (!n->IsScalar() || n->scalar.empty()) {
+    sink.Add(n->where, path + ".sensor_frame", "expected the name of a frame (frames: or a body's frame), found " + n->Describe());
+    return;
+  }
+  out->name = NormalizeFrameId(n->scalar);
+  out->where = n->where;
+}
+
+/// Resolves a section's sensor_frame against the frame tree, for a plugin
+/// that must declare that it applies it.
+void ResolveSensorFrame(const Pipeline& p, const PluginSection& section, const std::vector<std::string>& body_names,
+                        const std::string& path, DiagnosticSink& sink, SensorFrameConfig* sf) {
+  if (sf->name.empty() || !section.plugin) return;
+  if (!section.plugin->d().takes_sensor_frame) {
+    sink.Add(sf->where, path + ".sensor_frame",
+             "plugin '" + section.plugin->d().name + "' does not apply a sensor frame (its measurements are taken "
+             "in the body or world frame as its description says); remove sensor_frame");
+    return;
+  }
+  std::vector<std::string> frames;
+  for (const auto& b : body_names) {
+    int i = p.BodyIndex(b);
+    if (i < 0) return;  // reported with the body
+    frames.push_back(p.bodies[static_cast<std::size_t>(i)].frame);
+  }
+  std::string why;
+  sf->resolved = p.frames.Resolve(sf->name, frames, &why);
+  if (!sf->resolved) sink.Add(sf->where, path + ".sensor_frame", why);
 }
 
 /// Looks up the plugin named by `section.plugin` (or `source`), checks its
@@ -229,7 +262,14 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
     sink.Add(n.where, path, "expected a mapping (kind, motion, states, truth, initial, prior), found " + n.Describe());
     return;
   }
-  config::CheckKeys(n, {"kind", "motion", "states", "truth", "initial", "prior"}, path, sink);
+  config::CheckKeys(n, {"kind", "frame", "motion", "states", "truth", "initial", "prior"}, path, sink);
+  b->frame = e.key;
+  if (const Node* fr = n.Find("frame")) {
+    if (!fr->IsScalar() || fr->scalar.empty())
+      sink.Add(fr->where, path + ".frame", "expected the name of the body's frame (e.g. base_link), found " + fr->Describe());
+    else
+      b->frame = NormalizeFrameId(fr->scalar);
+  }
   std::string kind = ScalarOr(n.Find("kind"), "nav");
   if (kind != "nav" && kind != "position")
     sink.Add(n.Find("kind")->where, path + ".kind", "expected nav or position, found '" + kind + "'");
@@ -246,7 +286,8 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
         mc.topic = t->scalar;
         mc.topic_where = t->where;
       }
-      if (ParsePluginSection(*m, path + ".motion", "plugin", PluginRole::kMotionModel, {"topic"},
+      ReadSensorFrame(*m, path + ".motion", sink, &mc.sensor_frame);
+      if (ParsePluginSection(*m, path + ".motion", "plugin", PluginRole::kMotionModel, {"topic", "sensor_frame"},
                              registry, sink, &mc))
         b->motion = std::move(mc);
     }
@@ -294,6 +335,7 @@ void ParseFactor(const Node::Entry& e, const Pipeline& p, const PluginRegistry& 
     return;
   }
   bool ok = ParsePluginSection(n, path, "plugin", PluginRole::kFactor, FactorReservedKeys(), registry, sink, f);
+  ReadSensorFrame(n, path, sink, &f->sensor_frame);
   if (const Node* en = n.Find("enabled")) {
     if (!config::ParseBool(*en, &f->enabled))
       sink.Add(en->where, path + ".enabled", "expected true or false, found " + en->Describe());
@@ -358,7 +400,7 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
   p.tree = tree;
   DiagnosticSink sink;
   const std::vector<std::string> top = {"kestrel", "name", "description", "plugin_paths", "data",
-                                        "frame", "bodies", "estimator", "factors", "outputs"};
+                                        "frame", "frames", "bodies", "estimator", "factors", "outputs"};
   config::CheckKeys(tree, top, "", sink);
 
   const Node* ver = tree.Find("kestrel");
@@ -413,6 +455,20 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
           sink.Add(b.where, "bodies." + b.name + ".states.follow", "body '" + b.follow + "' must have states at a fixed rate");
       }
   }
+  {
+    std::vector<std::string> body_frames;
+    for (const auto& b : p.bodies) {
+      for (std::size_t j = 0; j < body_frames.size(); ++j)
+        if (body_frames[j] == b.frame)
+          sink.Add(b.where, "bodies." + b.name + ".frame",
+                   "frame '" + b.frame + "' is already the frame of body '" + p.bodies[j].name + "'");
+      body_frames.push_back(b.frame);
+    }
+    p.frames = FrameTree::Parse(tree.Find("frames"), body_frames, sink);
+    for (auto& b : p.bodies)
+      if (b.motion)
+        ResolveSensorFrame(p, *b.motion, {b.name}, "bodies." + b.name + ".motion", sink, &b.motion->sensor_frame);
+  }
 
   Node empty = Node::Map(tree.where);
   const Node* est = tree.Find("estimator");
@@ -425,6 +481,7 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
       for (const auto& e : factors->entries) {
         FactorConfig f;
         ParseFactor(e, p, registry, sink, &f);
+        ResolveSensorFrame(p, f, f.bodies, "factors." + e.key, sink, &f.sensor_frame);
         p.factors.push_back(std::move(f));
       }
     }

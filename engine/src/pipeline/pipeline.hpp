@@ -9,6 +9,8 @@
 
 #include "config/config_node.hpp"
 #include "kestrel/params.hpp"
+#include "kestrel/sensor_frame.hpp"
+#include "pipeline/frames.hpp"
 #include "plugins/plugin_registry.hpp"
 
 namespace kestrel {
@@ -22,14 +24,23 @@ struct PluginSection {
   SourceLocation where;
 };
 
+/// `sensor_frame:` of a motion section or factor instance.
+struct SensorFrameConfig {
+  std::string name;                        ///< as written ("" = none)
+  SourceLocation where;
+  std::optional<SensorFrame> resolved;     ///< set by ParsePipeline when `name` is given
+};
+
 struct MotionConfig : PluginSection {
   std::string topic;
   SourceLocation topic_where;
+  SensorFrameConfig sensor_frame;
 };
 
 struct BodyConfig {
   std::string name;
   SourceLocation where;
+  std::string frame;                    ///< bodies.X.frame (default: the body's name)
   bool position_only = false;           ///< kind: position
   std::optional<MotionConfig> motion;
   double rate_hz = 0;                   ///< states.rate_hz
@@ -51,6 +62,7 @@ struct FactorConfig : PluginSection {
   double loss_scale = 1.0;    ///< robust.scale
   double gate_probability = 0;  ///< gate.chi2; 0 = no gate
   bool nearest = false;       ///< association: nearest
+  SensorFrameConfig sensor_frame;
 };
 
 struct Pipeline {
@@ -62,6 +74,7 @@ struct Pipeline {
   PluginSection data;
   std::string frame = "enu";
   std::vector<BodyConfig> bodies;
+  FrameTree frames;  ///< the `frames:` section
   Params estimator;  ///< EstimatorSchema()
   std::vector<FactorConfig> factors;  ///< enabled and disabled, in file order
   Params outputs;    ///< OutputsSchema()

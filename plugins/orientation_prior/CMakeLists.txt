@@ -1,0 +1,1 @@
+kestrel_add_plugin(orientation_prior SOURCES orientation_residual.cpp plugin.cpp)
