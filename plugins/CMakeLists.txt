@@ -5,8 +5,10 @@ add_subdirectory(csv_source)
 add_subdirectory(gnss_position)
 add_subdirectory(hover)
 add_subdirectory(imu_preintegration)
+add_subdirectory(mat_source)
 add_subdirectory(orientation_prior)
 add_subdirectory(position_prior)
+add_subdirectory(streams)
 # Optional: built only when librosbag_storage and the ROS message headers are found
 # (rosbag_source/CMakeLists.txt prints why when they are not); sets KESTREL_HAVE_ROSBAG.
 option(KESTREL_WITH_ROSBAG "Build the rosbag data source when librosbag_storage is installed" ON)

@@ -9,6 +9,7 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev binutils
   libgeographiclib-dev    # geodetic fixes to a local frame (plugins/gnss_position)
+  libmatio-dev            # MATLAB .mat files (plugins/mat_source)
   libbenchmark-dev time   # micro-benchmarks (bench/) and peak memory in scripts/bench.sh
   python3 python3-yaml python3-jsonschema
   python3-matplotlib python3-numpy   # scripts/kestrel_figures.py (tests/sdk/figures_smoke.sh)

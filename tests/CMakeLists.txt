@@ -29,7 +29,8 @@ function(kestrel_test name)
     add_dependencies(${name} ${ARG_DEPENDS})
   else()
     add_dependencies(${name} kestrel_cli kestrel_figure8_sim kestrel_uav_ugv_sim test_plugins csv_source position_prior
-      imu_preintegration uwb_range altimeter hover velocity orientation_prior gnss_position)
+      imu_preintegration uwb_range altimeter hover velocity orientation_prior gnss_position
+      decimate outage time_window add_noise scale stationary_detector mat)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
@@ -60,6 +61,7 @@ kestrel_test(plugin_tests
   plugins/hover_test.cpp
   plugins/velocity_test.cpp
   plugins/orientation_prior_test.cpp
+  plugins/stream_processors_test.cpp
   ${PLUGIN_DIR}/position_prior/position_residual.cpp
   ${PLUGIN_DIR}/uwb_range/range_residual.cpp
   ${PLUGIN_DIR}/altimeter/altimeter_residual.cpp
@@ -67,6 +69,12 @@ kestrel_test(plugin_tests
   ${PLUGIN_DIR}/orientation_prior/orientation_residual.cpp
   LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})
+
+# The mat data source, against files written with libmatio.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED matio)
+kestrel_test(mat_source_tests plugins/mat_source_test.cpp LIBS ${MATIO_LIBRARIES} INCLUDES ${MATIO_INCLUDE_DIRS})
+target_link_directories(mat_source_tests PRIVATE ${MATIO_LIBRARY_DIRS})
 
 # The rosbag data source (optional: only when plugins/rosbag_source was built).
 if(TARGET rosbag_source)
@@ -136,6 +144,7 @@ kestrel_test(e2e_tests
   e2e/sparse_fixes_test.cpp
   e2e/datasets_test.cpp
   e2e/gnss_test.cpp
+  e2e/streams_test.cpp
   LIBS nlohmann_json::nlohmann_json ${GEOGRAPHICLIB_LIBRARY}
   INCLUDES ${GEOGRAPHICLIB_INCLUDE_DIR})
 

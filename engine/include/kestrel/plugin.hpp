@@ -38,28 +38,30 @@
 #include "kestrel/factor_plugin.hpp"
 #include "kestrel/motion_model.hpp"
 #include "kestrel/params.hpp"
+#include "kestrel/stream_processor.hpp"
 
 /// The plugin API version. (Overridable only so that tests can build a plugin
 /// of another version; never define it yourself.) Bumped on any change to a plugin-facing header that
 /// breaks binary compatibility (layout of a struct a plugin sees, a virtual
 /// function added, removed or changed, a changed meaning); see docs/plugin-guide.md.
 #ifndef KESTREL_PLUGIN_API_VERSION
-#define KESTREL_PLUGIN_API_VERSION 4
+#define KESTREL_PLUGIN_API_VERSION 5
 #endif
 
 namespace kestrel {
 
 constexpr int kPluginApiVersion = KESTREL_PLUGIN_API_VERSION;
 
-enum class PluginRole { kFactor, kMotionModel, kDataSource };
+enum class PluginRole { kFactor, kMotionModel, kDataSource, kStreamProcessor };
 
-/// "factor", "motion_model", "data_source"
+/// "factor", "motion_model", "data_source", "stream_processor"
 const char* PluginRoleName(PluginRole role);
 
 
 using FactorFactory = std::function<std::unique_ptr<FactorPlugin>(const FactorSetup&)>;
 using MotionFactory = std::function<std::unique_ptr<MotionModel>(const MotionSetup&)>;
 using SourceFactory = std::function<std::unique_ptr<DataSource>(const SourceSetup&)>;
+using StreamFactory = std::function<std::unique_ptr<StreamProcessor>(const StreamSetup&)>;
 
 struct PluginDescriptor {
   int api_version = kPluginApiVersion;
@@ -71,7 +73,9 @@ struct PluginDescriptor {
   /// `kestrel plugins --describe` and in docs/plugins/<name>.md.
   std::string description;
   ParamSchema schema;   ///< every parameter the plugin takes
-  std::vector<std::string> accepted_types;  ///< measurement types it consumes (factor, motion)
+  std::vector<std::string> accepted_types;  ///< measurement types it consumes (factor, motion, stream; empty stream: any)
+  /// Stream processors: the type of the measurements they emit ("" = the input's type).
+  std::string output_type;
   /// The plugin applies FactorSetup/MotionSetup::sensor_frame. Instances of a
   /// plugin without it may not name a `sensor_frame:` (a transform the plugin
   /// would ignore is an error, not a silently wrong answer).
@@ -80,6 +84,7 @@ struct PluginDescriptor {
   FactorFactory make_factor;
   MotionFactory make_motion;
   SourceFactory make_source;
+  StreamFactory make_stream;
 };
 
 
@@ -93,7 +98,7 @@ inline std::uint64_t PluginLayoutFingerprint() {
                                  sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
                                  sizeof(SourceSetup), sizeof(TopicInfo),       sizeof(PluginDescriptor),
                                  sizeof(Error),       sizeof(ConfigError),     sizeof(Diagnostic),
-                                 sizeof(SensorFrame)};
+                                 sizeof(SensorFrame), sizeof(StreamSetup)};
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
   for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
   return h;

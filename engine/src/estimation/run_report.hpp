@@ -30,6 +30,14 @@ struct InstanceStats {
   long dof = 0;           ///< sum of residual dimensions of active factors
 };
 
+/// Counts for one derived stream (streams:).
+struct StreamStats {
+  std::string name, plugin, input;
+  long measurements = 0;  ///< read from the input
+  long emitted = 0;
+  std::map<std::string, long> dropped;  ///< reason -> count
+};
+
 struct RunReport {
   std::string estimator;  ///< "batch" or "fixed_lag"
   std::vector<SolveReport> solves;  ///< the final (batch) solves
@@ -45,6 +53,7 @@ struct RunReport {
   long peak_graph_factors = 0;  ///< most factors held at once (released ones included)
   long late_factors = 0;  ///< factors on states already marginalised (dropped, counted per instance)
   std::vector<InstanceStats> instances;
+  std::vector<StreamStats> streams;
   double wall_seconds = 0;
   double read_seconds = 0;
   long measurements = 0;

@@ -69,6 +69,42 @@ void Session::Prepare() {
   for (const auto& t : source_->Topics()) topics[t.name] = t;
   std::vector<std::string> topic_names;
   for (const auto& t : topics) topic_names.push_back(t.first);
+  // Derived streams, in file order: each reads a source topic or an earlier stream.
+  for (const auto& sc : pipeline_.streams) {
+    const std::string key = "streams." + sc.name;
+    const PluginDescriptor& d = sc.plugin->d();
+    if (topics.count(sc.name)) {
+      sink.Add(sc.where, key, "the data source already has a topic '" + sc.name + "': name the stream otherwise");
+      continue;
+    }
+    auto in = topics.find(sc.input);
+    if (in == topics.end()) {
+      sink.Add(sc.input_where, key + ".input",
+               "no topic '" + sc.input + "' (a source topic, or a stream declared above this one); topics: " +
+                   Join(topic_names));
+      continue;
+    }
+    if (!d.accepted_types.empty() && !AcceptsType(d, in->second.type)) {
+      sink.Add(sc.input_where, key + ".input",
+               "topic '" + sc.input + "' carries " + in->second.type + " measurements; plugin '" + d.name +
+                   "' accepts " + Join(d.accepted_types));
+      continue;
+    }
+    StreamRuntime sr;
+    sr.cfg = &sc;
+    sr.type = d.output_type.empty() ? in->second.type : d.output_type;
+    sr.stats = {sc.name, d.name, sc.input};
+    try {
+      sr.processor = d.make_stream(StreamSetup{sc.name, sc.input, in->second.type, sc.params});
+    } catch (const ConfigError& e) {
+      collect(e);
+      continue;
+    }
+    routes_[sc.input].push_back({Consumer::kStream, static_cast<int>(streams_.size())});
+    topics[sc.name] = TopicInfo{sc.name, sr.type, key};
+    topic_names.push_back(sc.name);
+    streams_.push_back(std::move(sr));
+  }
   auto find_topic = [&](const std::string& topic, const SourceLocation& where,
                         const std::string& key) -> const TopicInfo* {
     auto it = topics.find(topic);
@@ -196,6 +232,7 @@ void Session::Run() {
     Deliver(*m);
   }
   if (!estimator_->Stopped()) {
+    for (std::size_t i = 0; i < streams_.size() && !estimator_->Stopped(); ++i) RunStream(i, nullptr);
     data_done_ = true;
     CreateFinalStates();
     for (std::size_t i = 0; i < instances_.size(); ++i) {
@@ -210,6 +247,7 @@ void Session::Run() {
   estimator_->Finish(*this);
   ArchiveRemaining();
   report_.instances = stats_;
+  for (const auto& s : streams_) report_.streams.push_back(s.stats);
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -243,7 +281,46 @@ void Session::Deliver(const Measurement& m) {
       case Consumer::kTruth:
         bodies_[c.index].truth.Add(m);
         break;
+      case Consumer::kStream:
+        RunStream(static_cast<std::size_t>(c.index), &m);
+        break;
     }
+  }
+}
+
+void Session::RunStream(std::size_t index, const Measurement* input) {
+  struct Collect final : StreamOutput {
+    std::vector<Measurement> out;
+    StreamStats* stats = nullptr;
+    void Emit(Measurement m) override { out.push_back(std::move(m)); }
+    void Drop(const Measurement&, const std::string& reason) override { ++stats->dropped[reason]; }
+  } sink;
+  StreamRuntime& sr = streams_[index];
+  sink.stats = &sr.stats;
+  if (input) {
+    ++sr.stats.measurements;
+    sr.processor->OnMeasurement(*input, sink);
+  } else {
+    sr.processor->Finish(sink);
+  }
+  const std::string via = " via streams." + sr.cfg->name;
+  for (Measurement& m : sink.out) {
+    if ((input && m.stamp > input->stamp) || m.stamp < sr.last)
+      throw PluginError("stream processor '" + sr.cfg->plugin->d().name + "' (streams." + sr.cfg->name +
+                        ") emitted a measurement at " + FormatSeconds(m.stamp) + " s, " +
+                        (m.stamp < sr.last ? "before its previous one (" + FormatSeconds(sr.last) + " s)"
+                                           : "after the input it was processing (" + FormatSeconds(input->stamp) + " s)"));
+    sr.last = m.stamp;
+    m.topic = sr.cfg->name;
+    m.type = sr.type;
+    if (const MeasurementType* mt = FindMeasurementType(sr.type);
+        mt && mt->label_field.empty() && m.values.size() != static_cast<Eigen::Index>(mt->fields.size()))
+      throw PluginError("stream processor '" + sr.cfg->plugin->d().name + "' (streams." + sr.cfg->name + ") emitted " +
+                        std::to_string(m.values.size()) + " values for type " + sr.type + ", which has " +
+                        std::to_string(mt->fields.size()));
+    if (m.origin.find(via) == std::string::npos) m.origin += via;
+    ++sr.stats.emitted;
+    Deliver(m);
   }
 }
 

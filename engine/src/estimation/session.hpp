@@ -28,6 +28,7 @@
 #include "graph/graph.hpp"
 #include "kestrel/data_source.hpp"
 #include "kestrel/factor_context.hpp"
+#include "kestrel/stream_processor.hpp"
 #include "pipeline/pipeline.hpp"
 
 namespace kestrel {
@@ -101,6 +102,16 @@ class Session final : public FactorContext, public EstimatorHost {
   void CheckFrameId(const Measurement& m, const SensorFrameConfig& sf, const std::vector<std::string>& bodies,
                     const std::string& consumer) const;
 
+  struct StreamRuntime {
+    const StreamConfig* cfg = nullptr;
+    std::unique_ptr<StreamProcessor> processor;
+    std::string type;  ///< of the emitted measurements
+    StreamStats stats;
+    Time last = std::numeric_limits<Time>::min();  ///< stamp of the last emitted
+  };
+  /// Runs stream `index` on `input` (nullptr: its Finish) and delivers what it emits.
+  void RunStream(std::size_t index, const Measurement* input);
+
   struct Instance {
     const FactorConfig* cfg = nullptr;
     std::unique_ptr<FactorPlugin> plugin;
@@ -116,7 +127,7 @@ class Session final : public FactorContext, public EstimatorHost {
     std::string origin;
   };
   struct Consumer {
-    enum Kind { kMotion, kFactor, kTruth } kind;
+    enum Kind { kMotion, kFactor, kTruth, kStream } kind;
     int index;
   };
 
@@ -145,8 +156,9 @@ class Session final : public FactorContext, public EstimatorHost {
   Graph graph_;
   std::unique_ptr<DataSource> source_;
   std::vector<BodyRuntime> bodies_;
-  std::vector<Instance> instances_;  ///< factor instances, then motion and prior pseudo-instances
-  std::vector<InstanceStats> stats_;
+  std::vector<Instance> instances_;
+  std::vector<StreamRuntime> streams_;  ///< in pipeline order
+  std::vector<InstanceStats> stats_;  ///< factor instances, then motion and prior pseudo-instances
   std::map<std::string, std::vector<Consumer>> routes_;
   std::vector<Request> pending_;
   int current_instance_ = -1;

@@ -172,6 +172,9 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
     total_factors += st.factors;
   }
   summary["total_factors"] = total_factors;
+  for (const auto& st : rep.streams)
+    summary["streams"][st.name] = {{"plugin", st.plugin}, {"input", st.input}, {"measurements", st.measurements},
+                                   {"emitted", st.emitted}, {"dropped", st.dropped}};
   summary["measurements"] = rep.measurements;
   summary["data_span_s"] = {ToSeconds(rep.first_stamp), ToSeconds(rep.last_stamp)};
   json solves = json::array();

@@ -400,7 +400,7 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
   p.tree = tree;
   DiagnosticSink sink;
   const std::vector<std::string> top = {"kestrel", "name", "description", "plugin_paths", "data",
-                                        "frame", "frames", "bodies", "estimator", "factors", "outputs"};
+                                        "frame", "frames", "streams", "bodies", "estimator", "factors", "outputs"};
   config::CheckKeys(tree, top, "", sink);
 
   const Node* ver = tree.Find("kestrel");
@@ -436,6 +436,33 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
     sink.Add(data ? data->where : tree.where, "data", "expected a mapping {source: <data source plugin>, ...}");
   else
     ParsePluginSection(*data, "data", "source", PluginRole::kDataSource, {}, registry, sink, &p.data);
+
+  if (const Node* streams = tree.Find("streams"); streams && !streams->IsNull()) {
+    if (!streams->IsMap()) {
+      sink.Add(streams->where, "streams", "expected a mapping of stream names to {plugin, input, ...}, found " +
+                                              streams->Describe());
+    } else {
+      for (const auto& e : streams->entries) {
+        const std::string path = "streams." + e.key;
+        StreamConfig sc;
+        sc.name = e.key;
+        if (!e.value.IsMap()) {
+          sink.Add(e.value.where, path, "expected a mapping {plugin, input, ...}, found " + e.value.Describe());
+          continue;
+        }
+        const Node* in = e.value.Find("input");
+        if (!in || !in->IsScalar() || in->scalar.empty())
+          sink.Add(in ? in->where : e.value.where, path + ".input", "expected the name of the topic the stream reads");
+        else {
+          sc.input = in->scalar;
+          sc.input_where = in->where;
+          if (sc.input == sc.name) sink.Add(in->where, path + ".input", "a stream cannot read itself");
+        }
+        if (ParsePluginSection(e.value, path, "plugin", PluginRole::kStreamProcessor, {"input"}, registry, sink, &sc))
+          p.streams.push_back(std::move(sc));
+      }
+    }
+  }
 
   const Node* bodies = tree.Find("bodies");
   if (!bodies || !bodies->IsMap() || bodies->entries.empty()) {

@@ -65,6 +65,13 @@ struct FactorConfig : PluginSection {
   SensorFrameConfig sensor_frame;
 };
 
+/// A derived stream (streams:): a stream processor reading one topic.
+struct StreamConfig : PluginSection {
+  std::string name;   ///< the output topic
+  std::string input;  ///< a source topic or an earlier stream
+  SourceLocation input_where;
+};
+
 struct Pipeline {
   std::string file;   ///< the pipeline file as given
   config::Node tree;  ///< resolved tree (after extends and --set)
@@ -72,6 +79,7 @@ struct Pipeline {
   std::string name;
   std::vector<std::string> plugin_paths;  ///< absolute
   PluginSection data;
+  std::vector<StreamConfig> streams;  ///< in file order
   std::string frame = "enu";
   std::vector<BodyConfig> bodies;
   FrameTree frames;  ///< the `frames:` section

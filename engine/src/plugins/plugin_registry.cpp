@@ -14,6 +14,7 @@ const char* PluginRoleName(PluginRole role) {
     case PluginRole::kFactor: return "factor";
     case PluginRole::kMotionModel: return "motion_model";
     case PluginRole::kDataSource: return "data_source";
+    case PluginRole::kStreamProcessor: return "stream_processor";
   }
   return "?";
 }
@@ -72,6 +73,7 @@ const LoadedPlugin& PluginRegistry::Load(const std::string& file) {
   else if (d.role == PluginRole::kFactor && !d.make_factor) problem = "factor plugin without make_factor";
   else if (d.role == PluginRole::kMotionModel && !d.make_motion) problem = "motion model without make_motion";
   else if (d.role == PluginRole::kDataSource && !d.make_source) problem = "data source without make_source";
+  else if (d.role == PluginRole::kStreamProcessor && !d.make_stream) problem = "stream processor without make_stream";
   if (!problem.empty()) throw PluginError(file + ": invalid Kestrel plugin: " + problem);
   auto loaded = std::make_unique<LoadedPlugin>();
   loaded->file = file;
