@@ -149,9 +149,22 @@ void Session::Prepare() {
     }
     if (!bc.truth_topic.empty()) {
       const TopicInfo* t = find_topic(bc.truth_topic, bc.truth_where, key + ".truth");
-      if (t && t->type != "pose")
-        sink.Add(bc.truth_where, key + ".truth", "truth topic '" + t->name + "' must carry pose measurements, found " + t->type);
+      if (t && t->type != "pose" && t->type != "position")
+        sink.Add(bc.truth_where, key + ".truth",
+                 "truth topic '" + t->name + "' must carry pose or position measurements, found " + t->type);
       if (t) routes_[t->name].push_back({Consumer::kTruth, static_cast<int>(b)});
+    }
+    for (const auto& [k, types] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"yaw_from", {"orientation", "pose"}}, {"position_from", {"position", "pose"}}}) {
+      if (!bc.initial.Has(k)) continue;
+      const std::string topic = bc.initial.String(k);
+      const TopicInfo* t = find_topic(topic, bc.initial.Where(k), key + ".initial." + k);
+      if (t && std::find(types.begin(), types.end(), t->type) == types.end())
+        sink.Add(bc.initial.Where(k), key + ".initial." + k,
+                 "topic '" + topic + "' carries " + t->type + " measurements; expected " + Join(types));
+      if (t && pipeline_.data.plugin && t->origin.rfind("streams.", 0) == 0)
+        sink.Add(bc.initial.Where(k), key + ".initial." + k,
+                 "'" + topic + "' is a derived stream; the start reads a source topic");
     }
     if (!bc.follow.empty()) bodies_[pipeline_.BodyIndex(bc.follow)].followers.push_back(static_cast<int>(b));
   }
@@ -204,6 +217,13 @@ void Session::Prepare() {
   const std::vector<std::string> formats = pipeline_.outputs.StringList("trajectory");
   auto wants = [&](const char* f) { return std::find(formats.begin(), formats.end(), f) != formats.end(); };
   archive_.SetFormats(wants("tum"), wants("csv"));
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const std::string& a = bodies_[b].cfg->truth_alignment;
+    archive_.SetAlignment(static_cast<int>(b), a == "se3"    ? Alignment::kSe3
+                                               : a == "sim3"   ? Alignment::kSim3
+                                               : a == "posyaw" ? Alignment::kPosYaw
+                                                               : Alignment::kNone);
+  }
   report_.health = std::make_shared<SolutionHealth>(pipeline_.estimator.Struct("health"), pipeline_.bodies);
   // Motion models first on a shared topic: factors at a stamp may predict from it.
   for (auto& r : routes_)
@@ -217,7 +237,8 @@ void Session::Run() {
   initialised_.assign(bodies_.size(), 0);
   Time previous = std::numeric_limits<Time>::min();
   std::string previous_origin;
-  while (auto m = source_->Next()) {
+  PreRead();
+  while (auto m = NextMeasurement()) {
     if (m->stamp < previous)
       throw DataError(m->origin + ": stamp " + FormatSeconds(m->stamp) +
                       " s is earlier than the previous measurement's (" + previous_origin +

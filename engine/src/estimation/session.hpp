@@ -16,7 +16,9 @@
 #include <ceres/loss_function.h>
 
 #include <limits>
+#include <deque>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,6 +98,7 @@ class Session final : public FactorContext, public EstimatorHost {
     TruthTrack truth;
     std::vector<int> followers;
     NavState initial_value;  ///< of the first state, before any solve
+    std::optional<NavState> sensor_start;  ///< initial.from: sensors, computed by PreRead
   };
   /// Refuses a measurement whose frame_id is not the frame its consumer
   /// expects (the sensor_frame, or the body's frame when none is named).
@@ -111,6 +114,11 @@ class Session final : public FactorContext, public EstimatorHost {
   };
   /// Runs stream `index` on `input` (nullptr: its Finish) and delivers what it emits.
   void RunStream(std::size_t index, const Measurement* input);
+  /// initial.from: sensors: reads ahead the first still_s of each such body's
+  /// motion data (kept in preread_, delivered as usual) and sets sensor_start.
+  void PreRead();
+  std::optional<Measurement> NextMeasurement();
+  std::deque<Measurement> preread_;
 
   struct Instance {
     const FactorConfig* cfg = nullptr;

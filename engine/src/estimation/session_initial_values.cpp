@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
 #include "estimation/session.hpp"
 #include "estimation/state_prior.hpp"
@@ -10,9 +11,158 @@
 
 namespace kestrel {
 
+std::optional<Measurement> Session::NextMeasurement() {
+  if (!preread_.empty()) {
+    Measurement m = std::move(preread_.front());
+    preread_.pop_front();
+    return m;
+  }
+  return source_->Next();
+}
+
+void Session::PreRead() {
+  struct Start {
+    int body = -1;
+    std::string imu_topic, yaw_topic, position_topic;
+    std::optional<Time> first;
+    Time until = 0;
+    long n = 0;
+    Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_w = Eigen::Vector3d::Zero();
+    double sum_f2 = 0, sum_w2 = 0;
+    std::optional<Eigen::Quaterniond> q_WB;  ///< from yaw_from
+    std::string yaw_origin;
+    std::optional<Eigen::Vector3d> p_W;      ///< from position_from
+    bool Done() const {
+      return first && n > 0 && (yaw_topic.empty() || q_WB) && (position_topic.empty() || p_W);
+    }
+    bool imu_done = false;
+  };
+  std::vector<Start> starts;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const BodyConfig& bc = *bodies_[b].cfg;
+    if (bc.initial.String("from") != "sensors" || !bc.motion) continue;
+    Start s;
+    s.body = static_cast<int>(b);
+    s.imu_topic = bc.motion->topic;
+    if (bc.initial.Has("yaw_from")) s.yaw_topic = bc.initial.String("yaw_from");
+    if (bc.initial.Has("position_from")) s.position_topic = bc.initial.String("position_from");
+    starts.push_back(s);
+  }
+  if (starts.empty()) return;
+  const Time still = [&] {
+    Time t = 0;
+    for (const auto& s : starts) t = std::max(t, FromSeconds(bodies_[s.body].cfg->initial.Double("still_s")));
+    return t;
+  }();
+  auto all_done = [&] {
+    for (const auto& s : starts)
+      if (!s.imu_done || !s.Done()) return false;
+    return true;
+  };
+  // Read ahead until every such body has its still span, its yaw and its
+  // position, or 10 x the span has passed (a topic that says nothing).
+  std::optional<Time> t0;
+  while (!all_done()) {
+    std::optional<Measurement> m = source_->Next();
+    if (!m) break;
+    if (!t0) t0 = m->stamp;
+    for (auto& s : starts) {
+      const BodyConfig& bc = *bodies_[s.body].cfg;
+      if (m->topic == s.imu_topic && m->type == "imu" && m->values.size() == 6 && !s.imu_done) {
+        if (!s.first) {
+          s.first = m->stamp;
+          s.until = m->stamp + FromSeconds(bc.initial.Double("still_s"));
+        }
+        if (m->stamp > s.until) {
+          s.imu_done = true;
+        } else {
+          Eigen::Vector3d f = m->values.head<3>(), w = m->values.tail<3>();
+          if (const auto& sf = bc.motion->sensor_frame.resolved) f = sf->R_BS() * f, w = sf->R_BS() * w;
+          s.sum_f += f;
+          s.sum_w += w;
+          s.sum_f2 += f.squaredNorm();
+          s.sum_w2 += w.squaredNorm();
+          ++s.n;
+        }
+      }
+      if (m->topic == s.yaw_topic && !s.q_WB && (m->type == "orientation" || m->type == "pose")) {
+        const Eigen::VectorXd v = m->values.segment<4>(m->type == "pose" ? 3 : 0);
+        if (v.norm() > 0.5) {  // an orientation of zero means "not given"
+          Eigen::Quaterniond q_WS(v(3), v(0), v(1), v(2));
+          q_WS.normalize();
+          Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();
+          if (!m->frame_id.empty() && NormalizeFrameId(m->frame_id) != bc.frame) {
+            std::string why;
+            if (auto sf = pipeline_.frames.Resolve(m->frame_id, {bc.frame}, &why)) q_BS = sf->q_BS;
+            else throw DataError(m->origin + ": bodies." + bc.name + ".initial.yaw_from: " + why);
+          }
+          s.q_WB = q_WS * q_BS.conjugate();
+          s.yaw_origin = m->origin;
+        }
+      }
+      if (m->topic == s.position_topic && !s.p_W && (m->type == "position" || m->type == "pose"))
+        s.p_W = m->values.head<3>();
+    }
+    preread_.push_back(std::move(*m));
+    if (t0 && preread_.back().stamp - *t0 > 10 * still + FromSeconds(10.0)) break;
+  }
+  for (auto& s : starts) {
+    BodyRuntime& br = bodies_[s.body];
+    const BodyConfig& bc = *br.cfg;
+    const std::string key = "bodies." + bc.name + ".initial";
+    if (s.n == 0)
+      throw DataError(key + ".from: sensors: no IMU data on '" + s.imu_topic + "' to start from");
+    if (!s.yaw_topic.empty() && !s.q_WB)
+      throw DataError(key + ".yaw_from: no orientation on '" + s.yaw_topic + "' in the data read ahead (" +
+                      std::to_string(preread_.size()) + " measurements)");
+    if (!s.position_topic.empty() && !s.p_W)
+      throw DataError(key + ".position_from: no position on '" + s.position_topic + "' in the data read ahead (" +
+                      std::to_string(preread_.size()) + " measurements)");
+    const double n = static_cast<double>(s.n);
+    const Eigen::Vector3d f = s.sum_f / n, w = s.sum_w / n;
+    const double f_sd = std::sqrt(std::max(0.0, s.sum_f2 / n - f.squaredNorm()));
+    const double w_sd = std::sqrt(std::max(0.0, s.sum_w2 / n - w.squaredNorm()));
+    // The specific force at rest points up: R_WB^T e_up = f / |f| (e_up = +z in enu, -z in ned).
+    Eigen::Vector3d u = f.normalized();
+    if (pipeline_.frame == "ned") u = -u;
+    const double roll = std::atan2(u.y(), u.z());
+    const double pitch = std::atan2(-u.x(), std::hypot(u.y(), u.z()));
+    const Eigen::Vector3d rpy_values = bc.initial.Vector3("attitude_rpy_deg") * M_PI / 180.0;
+    const double yaw = s.q_WB ? so3::RollPitchYaw(s.q_WB->toRotationMatrix()).z() : rpy_values.z();
+    NavState x;
+    x.q_WB = Eigen::Quaterniond(so3::FromRollPitchYaw(roll, pitch, yaw));
+    x.p_W = s.p_W ? *s.p_W : bc.initial.Vector3("position");
+    x.v_W.setZero();
+    x.ba = bc.initial.Vector3("accel_bias");
+    x.bg = w;
+    br.sensor_start = x;
+    std::ostringstream os;
+    os.precision(4);
+    os << "from sensors: " << s.n << " IMU samples from " << FormatSeconds(*s.first) << " s over "
+       << bc.initial.Double("still_s") << " s: roll " << roll * 180 / M_PI << ", pitch " << pitch * 180 / M_PI
+       << ", yaw " << yaw * 180 / M_PI << " deg (" << (s.q_WB ? "from " + s.yaw_topic : std::string("configured"))
+       << "); gyro bias (" << w.x() << ", " << w.y() << ", " << w.z() << ") rad/s; |f| " << f.norm()
+       << " m/s^2 (sd " << f_sd << "), rate sd " << w_sd << " rad/s; position "
+       << (s.p_W ? "from " + s.position_topic : std::string("configured"));
+    report_.initial_notes[bc.name] = os.str();
+    // Not still: the levelling and the gyro bias are wrong. Say so.
+    if (f_sd > 0.5 || w_sd > 0.05 || w.norm() > 0.2) {
+      std::ostringstream warn;
+      warn.precision(3);
+      warn << key << ".from: sensors: the first " << bc.initial.Double("still_s")
+           << " s of '" << s.imu_topic << "' do not look still (specific force sd " << f_sd
+           << " m/s^2, rate sd " << w_sd << " rad/s, mean rate " << w.norm()
+           << " rad/s; expected below 0.5, 0.05 and 0.2): roll, pitch and the gyro bias taken from them are wrong; "
+              "start at a still period or shorten still_s";
+      report_.health->Plausibility(key, warn.str());
+    }
+  }
+}
+
 NavState Session::InitialFirstState(int body) const {
   const BodyConfig& bc = *bodies_[body].cfg;
   const Params& in = bc.initial;
+  if (in.String("from") == "sensors" && bodies_[body].sensor_start) return *bodies_[body].sensor_start;
   NavState x;
   x.ba = in.Vector3("accel_bias");
   x.bg = in.Vector3("gyro_bias");
@@ -55,7 +205,9 @@ void Session::InitialiseNewStates() {
                           (br.truth.empty() ? " (no truth at all)"
                                             : " (truth covers " + FormatSeconds(br.truth.first()) + " to " +
                                                   FormatSeconds(br.truth.last()) + " s)"));
+        const Eigen::Quaterniond q_values = x0.q_WB;
         x0 = *xt;
+        if (!br.truth.has_attitude()) x0.q_WB = q_values;  // a position-only truth: attitude from initial.*
         if (br.cfg->position_only) x0.q_WB.setIdentity(), x0.v_W.setZero();
       }
       graph_.Set(states[0].ref, x0);
@@ -68,6 +220,7 @@ void Session::InitialiseNewStates() {
       std::optional<NavState> guess;
       if (guess_truth) {
         guess = truth_at(states[k].stamp);
+        if (guess && !br.truth.has_attitude()) guess->q_WB = prev.q_WB;  // position-only truth
         if (guess && br.cfg->position_only) guess->q_WB.setIdentity(), guess->v_W.setZero();
       }
       if (!guess && br.motion) {

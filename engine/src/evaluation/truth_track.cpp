@@ -7,11 +7,24 @@
 namespace kestrel {
 
 void TruthTrack::Add(const Measurement& m) {
-  if (m.type != "pose" || m.values.size() != 7)
-    throw DataError(m.origin + ": truth topic '" + m.topic + "' must carry type pose (x y z qx qy qz qw), found " + m.type);
-  if (!m.values.allFinite()) throw DataError(m.origin + ": truth pose is not finite");
+  const bool pose = m.type == "pose" && m.values.size() == 7;
+  const bool position = m.type == "position" && m.values.size() == 3;
+  if (!pose && !position)
+    throw DataError(m.origin + ": truth topic '" + m.topic +
+                    "' must carry type pose (x y z qx qy qz qw) or position (x y z), found " + m.type);
+  if (typed_ && pose != has_attitude_)
+    throw DataError(m.origin + ": truth topic '" + m.topic + "' mixes poses and positions");
+  typed_ = true;
+  has_attitude_ = pose;
+  if (!m.values.allFinite()) throw DataError(m.origin + ": truth is not finite");
   if (!stamps_.empty() && m.stamp <= stamps_.back())
     throw DataError(m.origin + ": truth stamps must increase");
+  if (position) {
+    stamps_.push_back(m.stamp);
+    p_.push_back(m.values.head<3>());
+    q_.push_back(Eigen::Quaterniond::Identity());
+    return;
+  }
   Eigen::Quaterniond q(m.values[6], m.values[3], m.values[4], m.values[5]);
   if (std::abs(q.norm() - 1.0) > 1e-3)
     throw DataError(m.origin + ": truth quaternion is not unit (norm " + std::to_string(q.norm()) + ")");

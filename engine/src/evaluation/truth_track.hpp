@@ -1,5 +1,6 @@
-// Truth poses of a body (type "pose" measurements), interpolated at any time:
-// linear in position, slerp in attitude; velocity by central differences.
+// Truth of a body, interpolated at any time: poses (type "pose": linear in
+// position, slerp in attitude) or positions only (type "position": RTK,
+// Vicon markers); velocity by central differences.
 #pragma once
 
 #include <deque>
@@ -13,9 +14,12 @@ namespace kestrel {
 
 class TruthTrack {
  public:
-  /// Appends a pose measurement; throws DataError when it is not a pose, not
-  /// finite or not after the previous one.
+  /// Appends a pose or position measurement; throws DataError when it is
+  /// neither, not finite, not after the previous one, or of the other kind.
   void Add(const Measurement& m);
+  /// False for position-only truth: At() then gives an identity attitude that
+  /// means nothing (attitude metrics and NEES leave it out).
+  bool has_attitude() const { return has_attitude_; }
   bool empty() const { return stamps_.empty(); }
   std::size_t size() const { return stamps_.size(); }
   Time first() const { return stamps_.front(); }
@@ -36,6 +40,8 @@ class TruthTrack {
   std::deque<Time> stamps_;
   std::deque<Eigen::Vector3d> p_;
   std::deque<Eigen::Quaterniond> q_;
+  bool has_attitude_ = true;
+  bool typed_ = false;  ///< the first sample fixed has_attitude_
 };
 
 }  // namespace kestrel

@@ -12,6 +12,7 @@
 #include "estimation/solution_health.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "io/atomic_file.hpp"
+#include "kestrel/so3.hpp"
 #include "io/trajectory_archive.hpp"
 
 namespace kestrel {
@@ -27,8 +28,20 @@ json MetricsJson(const TrajectoryMetrics& m, bool position_only) {
   j["samples"] = m.samples;
   j["position_m"] = {{"x", Stats(m.position_axes[0])}, {"y", Stats(m.position_axes[1])},
                      {"z", Stats(m.position_axes[2])}, {"3d", Stats(m.position_3d)}};
+  j["alignment"] = AlignmentName(m.alignment);
+  if (m.alignment != Alignment::kNone) {
+    const Eigen::Vector3d rpy = so3::RollPitchYaw(m.R_align) * 180.0 / M_PI;
+    j["alignment_transform"] = {{"rotation_rpy_deg", {rpy.x(), rpy.y(), rpy.z()}},
+                                {"translation_m", {m.t_align.x(), m.t_align.y(), m.t_align.z()}},
+                                {"scale", m.scale},
+                                {"definition", "p_truth ~ scale * R * p_estimate + translation, least squares over the states"}};
+  }
   if (position_only) return j;  // attitude and velocity are not estimated
   j["velocity_mps"] = {{"3d", Stats(m.velocity_3d)}};
+  if (!m.attitude) {
+    j["attitude_definition"] = "not compared: the truth has no attitude (a position truth topic)";
+    return j;
+  }
   j["attitude_rad"] = {{"roll", Stats(m.attitude_rpy[0])}, {"pitch", Stats(m.attitude_rpy[1])},
                        {"yaw", Stats(m.attitude_rpy[2])}, {"angle", Stats(m.attitude_angle)}};
   j["attitude_definition"] = "roll/pitch/yaw: Euler angles (R = Rz*Ry*Rx) of estimate minus truth, wrapped; angle: |Log(R_true^T R_est)|";
@@ -124,6 +137,7 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
     const bool has_truth = !session.truth(b).empty();
     json jb;
     jb["states"] = fin ? fin->count() : 0;
+    if (rep.initial_notes.count(body.name)) jb["initial"] = rep.initial_notes.at(body.name);
     if (fin && fin->count() > 0) {
       jb["first_state_s"] = ToSeconds(fin->first_stamp());
       jb["last_state_s"] = ToSeconds(fin->last().stamp);

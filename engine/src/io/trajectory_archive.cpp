@@ -24,9 +24,14 @@ std::string Num(double v) {
 }
 
 /// NEES of the pose error against the truth (NaN when it cannot be formed).
-double Nees(const RecordedState& s, const NavState& truth) {
-  const long n = s.pose_cov.rows();
+double Nees(const RecordedState& s, const NavState& truth, bool truth_attitude) {
+  long n = s.pose_cov.rows();
   if (n != 3 && n != 6) return std::numeric_limits<double>::quiet_NaN();
+  if (n == 6 && !truth_attitude) {  // a position-only truth: the position block
+    RecordedState p = s;
+    p.pose_cov = s.pose_cov.bottomRightCorner(3, 3);
+    return Nees(p, truth, true);
+  }
   Eigen::VectorXd e(n);
   if (n == 3) {
     e = truth.p_W - s.x.p_W;
@@ -43,7 +48,8 @@ double Nees(const RecordedState& s, const NavState& truth) {
 
 }  // namespace
 
-TrajectoryRecorder::TrajectoryRecorder(Options options, const std::string& dir) : options_(std::move(options)) {
+TrajectoryRecorder::TrajectoryRecorder(Options options, const std::string& dir)
+    : options_(std::move(options)), metrics_(options_.alignment) {
   if (options_.tum) {
     outputs_.push_back(std::make_unique<Output>());
     tum_ = outputs_.back().get();
@@ -99,8 +105,9 @@ void TrajectoryRecorder::Settle(const TruthTrack& truth, bool final) {
     if (options_.has_truth) {
       if (!final && !truth.Settled(s.stamp)) break;  // its truth has not arrived yet
       if (auto xt = truth.At(s.stamp)) {
-        metrics_.Add(s.x, *xt);
-        nees = Nees(s, *xt);
+        metrics_.Add(s.x, *xt, truth.has_attitude());
+        // The NEES is of the estimate in its own frame: not with an alignment.
+        if (options_.alignment == Alignment::kNone) nees = Nees(s, *xt, truth.has_attitude());
         if (std::isfinite(nees)) {
           nees_sum_ += nees;
           ++nees_n_;
@@ -161,14 +168,18 @@ std::vector<std::string> TrajectoryRecorder::Commit(const std::string& dir) {
 TrajectoryRecorder& TrajectoryArchive::Final(int body, const std::string& name, bool sigma_columns, bool has_truth) {
   auto& r = final_[body];
   if (!r) r = std::make_unique<TrajectoryRecorder>(
-              TrajectoryRecorder::Options{name, tum_, csv_, sigma_columns, false, has_truth}, dir_);
+              TrajectoryRecorder::Options{name, tum_, csv_, sigma_columns, false, has_truth,
+                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone},
+              dir_);
   return *r;
 }
 
 TrajectoryRecorder& TrajectoryArchive::Realtime(int body, const std::string& name, bool covariance, bool has_truth) {
   auto& r = realtime_[body];
   if (!r) r = std::make_unique<TrajectoryRecorder>(
-              TrajectoryRecorder::Options{name + ".realtime", tum_, csv_, covariance, covariance, has_truth}, dir_);
+              TrajectoryRecorder::Options{name + ".realtime", tum_, csv_, covariance, covariance, has_truth,
+                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone},
+              dir_);
   return *r;
 }
 

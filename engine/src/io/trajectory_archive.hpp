@@ -47,6 +47,7 @@ class TrajectoryRecorder {
     bool sigma_columns = false;  ///< sig_* columns (NaN where a state has none)
     bool nees_column = false;
     bool has_truth = false;      ///< false: rows are written at once, no metrics
+    Alignment alignment = Alignment::kNone;  ///< of the estimate to the truth, for the metrics
   };
   /// `dir` empty: rows kept in memory until Commit.
   TrajectoryRecorder(Options options, const std::string& dir);
@@ -108,6 +109,8 @@ class TrajectoryArchive {
     tum_ = tum;
     csv_ = csv;
   }
+  /// The alignment of a body's metrics (before its recorders are made).
+  void SetAlignment(int body, Alignment a) { alignment_[body] = a; }
   /// Rows go to pending files in `dir` from now on (before the first Add).
   void StreamTo(const std::string& dir) { dir_ = dir; }
   const std::string& stream_dir() const { return dir_; }
@@ -131,6 +134,7 @@ class TrajectoryArchive {
   std::string dir_;
   bool tum_ = true, csv_ = true;
   std::map<int, std::unique_ptr<TrajectoryRecorder>> final_, realtime_;
+  std::map<int, Alignment> alignment_;
 };
 
 }  // namespace kestrel

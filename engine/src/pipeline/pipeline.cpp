@@ -95,8 +95,13 @@ ParamSchema EstimatorSchema() {
 
 ParamSchema InitialSchema() {
   ParamSchema s;
-  s.Enum("from", {"truth", "values"},
-         "first state from the body's truth topic, or from the values below").Default("values");
+  s.Enum("from", {"truth", "values", "sensors"},
+         "first state from the body's truth topic, from the values below, or from the sensors (roll, pitch and gyro "
+         "bias from the first still_s of motion data, yaw from yaw_from or attitude_rpy_deg, position from "
+         "position_from or position, velocity zero)").Default("values");
+  s.Double("still_s", "s", "from: sensors: the span of motion data at the start, taken as still").Default(1.0).Min(0, false).Max(600);
+  s.String("yaw_from", "from: sensors: a source topic of type orientation or pose whose first measurement gives the yaw").Optional();
+  s.String("position_from", "from: sensors: a source topic of type position or pose whose first measurement gives the position").Optional();
   s.Enum("guess", {"predict", "truth"},
          "initial guess of the later states: predicted by the motion model, or from truth").Default("predict");
   s.Vector("attitude_rpy_deg", 3, "deg", "roll, pitch, yaw of R_WB (values)").Default({0, 0, 0});
@@ -262,7 +267,14 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
     sink.Add(n.where, path, "expected a mapping (kind, motion, states, truth, initial, prior), found " + n.Describe());
     return;
   }
-  config::CheckKeys(n, {"kind", "frame", "motion", "states", "truth", "initial", "prior"}, path, sink);
+  config::CheckKeys(n, {"kind", "frame", "motion", "states", "truth", "truth_alignment", "initial", "prior"}, path, sink);
+  if (const Node* al = n.Find("truth_alignment")) {
+    const std::string v = ScalarOr(al, "");
+    if (v != "none" && v != "se3" && v != "sim3" && v != "posyaw")
+      sink.Add(al->where, path + ".truth_alignment", "expected none, se3, sim3 or posyaw, found " + al->Describe());
+    else
+      b->truth_alignment = v;
+  }
   b->frame = e.key;
   if (const Node* fr = n.Find("frame")) {
     if (!fr->IsScalar() || fr->scalar.empty())
@@ -319,6 +331,13 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
   b->initial = config::Validate(in ? *in : empty, InitialSchema(), path + ".initial", sink);
   const Node* pr = n.Find("prior");
   b->prior = config::Validate(pr ? *pr : empty, PriorSchema(), path + ".prior", sink);
+  if (b->initial.String("from") == "sensors" && !b->motion)
+    sink.Add(in ? in->where : n.where, path + ".initial.from",
+             "from: sensors reads the body's motion data (an IMU): the body has no motion model");
+  if (b->initial.String("from") != "sensors")
+    for (const char* k : {"yaw_from", "position_from"})
+      if (b->initial.Has(k))
+        sink.Add(b->initial.Where(k), path + ".initial." + k, std::string(k) + " is read only with from: sensors");
   if (b->initial.Has("from") && b->truth_topic.empty() &&
       (b->initial.String("from") == "truth" || b->initial.String("guess") == "truth"))
     sink.Add(in ? in->where : n.where, path + ".initial",

@@ -46,6 +46,7 @@ struct BodyConfig {
   double rate_hz = 0;                   ///< states.rate_hz
   std::string follow;                   ///< states.follow: one state per state of that body
   std::string truth_topic;              ///< "" when none
+  std::string truth_alignment = "none"; ///< none, se3, sim3, posyaw (metrics)
   SourceLocation truth_where;
   Params initial;                       ///< InitialSchema()
   Params prior;                         ///< PriorSchema()

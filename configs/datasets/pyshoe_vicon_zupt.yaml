@@ -1,0 +1,39 @@
+# A foot-mounted IMU walking in a Vicon room (../shared/data/pyshoe-vicon-zupt, PyShoe's VICON
+# set), read as it is from its .mat file: 200 Hz IMU, the Vicon foot positions as truth (position
+# only, compared after an SE(3) alignment: the IMU's frame in the room is not given), and
+# zero-velocity updates from the Vicon stance labels (zv_vicon_opt) through the hover factor.
+#   kestrel run configs/datasets/pyshoe_vicon_zupt.yaml
+#   ... --set factors.zupt.topic=shoe    # Kestrel's own SHOE detector instead of the labels
+# Results: docs/datasets.md.
+kestrel: 1
+name: pyshoe_vicon_zupt
+description: foot-mounted IMU + zero-velocity updates (Vicon labels or Kestrel's SHOE detector), Vicon truth
+data:
+  source: mat
+  file: ../../../shared/data/pyshoe-vicon-zupt/data/vicon/processed/2017-11-22-11-22-03.mat   # --set data.file=...
+  time: ts
+  topics:
+    /imu:   {variable: imu, type: imu}
+    /vicon: {variable: gt, type: position}
+    /zv_vicon: {variable: zv_vicon_opt, type: flag}
+streams:
+  # SHOE (Skog et al. 2010) with PyShoe's settings for this trial: window 5, sigma_a 0.01 m/s^2,
+  # sigma_g 0.1 deg/s, threshold G_shoe_opt of the file (2.75e6).
+  shoe: {plugin: stationary_detector, input: /imu, window: 5, sigma_accel: 0.01, sigma_gyro: 0.0017453, threshold: 2.75e6}
+frame: ned   # the accelerometer reads -9.8 on z at rest: z points down
+bodies:
+  foot:
+    motion:
+      plugin: imu_preintegration
+      topic: /imu
+      gravity: [0, 0, 9.81]
+      noise: {accel: 0.05, gyro: 0.005, accel_bias_rw: 1.0e-3, gyro_bias_rw: 1.0e-4}
+    states: {rate_hz: 100}
+    truth: /vicon
+    truth_alignment: se3
+    initial: {from: sensors, still_s: 0.5}
+    prior: {attitude_deg: [2, 2, 0.01], position: 0.001, velocity: 0.01, accel_bias: 0.2, gyro_bias: 0.01}
+factors:
+  zupt: {plugin: hover, body: foot, topic: /zv_vicon, sigma: 0.01}
+estimator: {type: batch}
+outputs: {trajectory: [tum, csv]}
