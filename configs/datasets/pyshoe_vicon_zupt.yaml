@@ -19,7 +19,7 @@ data:
 streams:
   # SHOE (Skog et al. 2010) with PyShoe's settings for this trial: window 5, sigma_a 0.01 m/s^2,
   # sigma_g 0.1 deg/s, threshold G_shoe_opt of the file (2.75e6).
-  shoe: {plugin: stationary_detector, input: /imu, window: 5, sigma_accel: 0.01, sigma_gyro: 0.0017453, threshold: 2.75e6}
+  shoe: {plugin: stationary_detector, input: /imu, window: 5, sigma_accel: 0.01, sigma_gyro: 0.0017453, threshold: 2.75e+6}
 frame: ned   # the accelerometer reads -9.8 on z at rest: z points down
 bodies:
   foot:

@@ -14,10 +14,18 @@ CsvSource::CsvSource(const SourceSetup& setup) {
   for (const auto& [name, tp] : topics) {
     const std::string& type = tp->String("type");
     const MeasurementType* mt = FindMeasurementType(type);
+    const std::string euler = tp->Has("euler") ? tp->String("euler") : "";
+    if (!euler.empty() && type != "orientation")
+      tp->Fail("euler", "Euler angle columns give an orientation: type must be orientation, found " + type);
+    if (!euler.empty() && !tp->Has("columns"))
+      tp->Fail("euler", "name the three angle columns (x, y, z angles: roll, pitch, yaw) with columns: [...]");
+    const std::size_t n_fields = euler.empty() ? mt->fields.size() : 3;
     std::vector<std::string> columns = tp->Has("columns") ? tp->StringList("columns") : mt->fields;
-    if (columns.size() != mt->fields.size())
-      tp->Fail("columns", "type " + type + " has " + std::to_string(mt->fields.size()) +
-                              " fields, found " + std::to_string(columns.size()) + " column names");
+    if (columns.size() != n_fields)
+      tp->Fail("columns", euler.empty() ? "type " + type + " has " + std::to_string(mt->fields.size()) +
+                                              " fields, found " + std::to_string(columns.size()) + " column names"
+                                        : "euler takes three angle columns (about x, y, z), found " +
+                                              std::to_string(columns.size()));
     TopicReader::Options opt;
     opt.columns = columns;
     if (tp->Has("units")) {
@@ -28,7 +36,7 @@ CsvSource::CsvSource(const SourceSetup& setup) {
       for (std::size_t k = 0; k < columns.size(); ++k) {
         const std::string& u = units.size() == 1 ? units[0] : units[k];
         std::string allowed;
-        const auto factor = UnitFactor(type, k, u, &allowed);
+        const auto factor = UnitFactor(euler.empty() ? type : "orientation_euler", k, u, &allowed);
         if (!factor)
           tp->Fail("units", "unknown unit '" + u + "' for column " + columns[k] + " of type " + type +
                                 (allowed.empty() ? " (it takes no unit)" : "; it takes: " + allowed));
@@ -41,6 +49,9 @@ CsvSource::CsvSource(const SourceSetup& setup) {
       opt.stamp_digits = StampUnitDigits(st.String("unit"));
     }
     opt.offset = FromSeconds(tp->Double("time_offset_s"));
+    opt.euler = euler;
+    if (!euler.empty() && opt.scale.empty())
+      tp->Fail("units", "give the angles' unit (units: deg or rad): Euler columns have no default");
     std::filesystem::path file = tp->String("file");
     if (file.is_relative()) file = dir / file;
     std::error_code ec;

@@ -1,5 +1,7 @@
 #include "csv_topic_reader.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <cstdlib>
 
@@ -148,6 +150,13 @@ std::optional<Measurement> TopicReader::Next() {
     if (!std::isfinite(v))
       Fail("column " + Printable(header_[value_cols_[k]]) + ": value is " + Printable(s) + " (NaN/Inf not allowed)");
     m.values[static_cast<Eigen::Index>(k)] = options_.scale.empty() ? v : v * options_.scale[k];
+  }
+  if (!options_.euler.empty()) {
+    const Eigen::AngleAxisd x(m.values[0], Eigen::Vector3d::UnitX()), y(m.values[1], Eigen::Vector3d::UnitY()),
+        z(m.values[2], Eigen::Vector3d::UnitZ());
+    const Eigen::Quaterniond q = options_.euler == "zyx" ? Eigen::Quaterniond(z * y * x) : Eigen::Quaterniond(x * y * z);
+    m.values.resize(4);
+    m.values << q.x(), q.y(), q.z(), q.w();
   }
   if (label_col_ >= 0) m.label = f[label_col_];
   ++rows_;

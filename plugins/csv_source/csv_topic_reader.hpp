@@ -32,6 +32,9 @@ class TopicReader {
     std::string stamp_column;          ///< empty: t/time/stamp or t_ns/time_ns/stamp_ns
     int stamp_digits = 9;              ///< with stamp_column: 9 s, 6 ms, 3 us, 0 ns
     Time offset = 0;                   ///< added to every stamp
+    /// Orientation from three angle columns (about x, y, z): "zyx" R = Rz Ry Rx
+    /// (roll, pitch, yaw; aerospace, Xsens), "xyz" R = Rx Ry Rz; "" none.
+    std::string euler;
   };
   TopicReader(std::string topic, std::string type, std::string path, Options options);
   /// The next row as a measurement, or nullopt at the end of the file.

@@ -34,6 +34,8 @@ std::vector<std::string> FieldDimensions(const std::string& type) {
   if (type == "velocity") return {"speed", "speed", "speed"};
   if (type == "range") return {"length"};
   if (type == "scalar") return {"any"};
+  if (type == "orientation") return {"one", "one", "one", "one"};
+  if (type == "orientation_euler") return {"angle", "angle", "angle"};  // csv: orientation from Euler columns
   return {};  // flag, mode: no units
 }
 

@@ -21,6 +21,10 @@ kestrel::PluginDescriptor Describe() {
   Other columns are ignored. `units:` (one per column, or one for all) converts them
   to the type's SI units: `[g, g, g, deg/s, deg/s, deg/s]` for an IMU logging in g and
   deg/s; a unit the field cannot take (deg/s for an accelerometer column) is an error.
+- `orientation` from Euler angles: `type: orientation, euler: zyx, columns: [Euler_X, Euler_Y,
+  Euler_Z], units: deg` reads the angles about x, y and z and delivers the quaternion of
+  `R = Rz(z) Ry(y) Rx(x)` (`zyx`: roll, pitch, yaw, the aerospace and Xsens convention) or
+  `R = Rx Ry Rz` (`xyz`). Quaternion columns need no `euler` (`columns: [qx, qy, qz, qw]`).
 - Blank lines and lines starting with `#` are skipped.
 - Errors name the file and line: stamps that do not increase, NaN or Inf, short or long
   rows, rows over 1 MiB (1,048,576 bytes), text where a number belongs (shown with control
@@ -39,6 +43,9 @@ any length are read in constant memory.)";
                    "type's SI units (imu: m/s^2, g, mg and rad/s, deg/s; position, range: m, cm, mm, km, ft; "
                    "velocity: m/s, cm/s, mm/s, km/h; pose quaternions: 1; scalar: any of these, to its SI unit)")
       .Optional();
+  topic.Enum("euler", {"zyx", "xyz"}, "type orientation from three angle columns (columns: [about x, about y, about z], "
+             "units: deg or rad): zyx R = Rz(z) Ry(y) Rx(x) (roll, pitch, yaw: aerospace, Xsens), xyz R = Rx Ry Rz")
+      .Optional();
   kestrel::ParamSchema stamp;
   stamp.String("column", "header name of the stamp column");
   stamp.Enum("unit", {"s", "ms", "us", "ns"}, "unit of the stamps (decimal numbers, parsed exactly)").Default("s");
@@ -47,7 +54,7 @@ any length are read in constant memory.)";
   topic.Double("time_offset_s", "s", "added to every stamp of the topic: a sensor clock 0.3 s behind the IMU's "
                "needs 0.3").Default(0.0).Min(-1e6).Max(1e6);
   d.schema.Path("dir", "folder holding the CSV files (relative to the pipeline file)").Default(".");
-  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, stamp, time_offset_s}");
+  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, euler, stamp, time_offset_s}");
   d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::csv::CsvSource>(s); };
   return d;
 }

@@ -64,6 +64,10 @@ seven values.
 always use the receive time. ROS time (`sec`, `nsec`) becomes integer nanoseconds exactly. A
 header stamp of 0 (not set by the publisher) is an error. Within a topic, stamps must increase.
 
+**Clocks.** `time_offset_s` (per stream) is added to every stamp, after `stamp:` chose header or
+receive time: a fixed offset between a sensor's clock and the others (estimating it is
+separate work).
+
 **Order.** A bag is ordered by receive time, so header stamps of different topics can be out of
 order. Messages are buffered and released in stamp order once the newest stamp read is
 `reorder_window_s` past them. Equal stamps are delivered in topic name order, then bag order
@@ -95,6 +99,8 @@ read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
       .Optional();
   topic.Enum("stamp", {"header", "receive"}, "this topic's stamp (default: the source's `stamp`)").Optional();
   topic.String("frame_id", "if set, every message's frame id must be this").Optional();
+  topic.Double("time_offset_s", "s", "added to every stamp of this stream (a sensor clock's fixed offset; a shift "
+               "larger than reorder_window_s needs a larger window)").Default(0.0).Min(-3600).Max(3600);
   topic.String("ros_topic", "the bag topic to read (default: the key); several keys may read one bag topic, e.g. an "
                "Imu's rates and its orientation as two streams").Optional();
   d.schema.Path("file", "the ROS1 bag (relative to the pipeline file)");

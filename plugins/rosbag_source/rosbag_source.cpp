@@ -113,6 +113,7 @@ struct RosbagSource::Impl {
     int rank = 0;  ///< position in name order
     const Conversion* conv = nullptr;
     bool use_header = true;
+    Time offset = 0;       ///< time_offset_s, added to every stamp
     std::string frame_id;  ///< expected header.frame_id ("" = not checked)
     long index = -1;       ///< index of the last message read, 0-based within the topic
     std::optional<Time> last;
@@ -184,6 +185,7 @@ struct RosbagSource::Impl {
     } else {
       m.stamp = FromRosTime(rt.sec, rt.nsec);
     }
+    m.stamp += t.offset;
     for (Eigen::Index k = 0; k < m.values.size(); ++k)
       if (!std::isfinite(m.values[k])) {
         const auto* mt = FindMeasurementType(m.type);
@@ -325,6 +327,7 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
     t.rank = rank++;  // cfg is a std::map: stream name order
     t.conv = conv;
     t.use_header = conv->has_header && (tp->Has("stamp") ? tp->String("stamp") == "header" : header_default);
+    t.offset = FromSeconds(tp->Double("time_offset_s"));
     if (tp->Has("frame_id")) {
       if (!conv->has_header)
         sink.Add(tp->Where("frame_id"), tp->KeyPath("frame_id"), ros_type + " has no header (no frame_id to check)");

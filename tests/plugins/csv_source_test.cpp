@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <limits>
 
@@ -113,6 +115,36 @@ TEST_F(CsvSourceTest, MissingFileIsAConfigErrorAtTheKey) {
 // Issue 10: files as they come. The quadrotor set logs its gyro in deg/s (read as rad/s it
 // gave a silently wrong solution), others log stamps in ms under another name, and one
 // path's clock is 0.3 s behind the IMU's.
+TEST_F(CsvSourceTest, EulerAngleColumnsGiveAnOrientation) {
+  // The ansfl quadrotor's IMU files: time, Euler_X, Euler_Y, Euler_Z (deg), ...
+  test::WriteText(dir_.File("e.csv"), "time,Euler_X,Euler_Y,Euler_Z,Acc_X\n0.0,10,-20,135,1\n0.1,0,0,0,1\n");
+  auto s = Open("topics:\n  /att: {file: e.csv, type: orientation, euler: zyx, columns: [Euler_X, Euler_Y, Euler_Z], "
+                "units: deg}\n");
+  auto m = s->Next();
+  ASSERT_TRUE(m);
+  ASSERT_EQ(m->values.size(), 4);
+  const Eigen::Quaterniond q(m->values[3], m->values[0], m->values[1], m->values[2]);
+  const double d = M_PI / 180;
+  const Eigen::Matrix3d want = (Eigen::AngleAxisd(135 * d, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(-20 * d, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(10 * d, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  EXPECT_LT((q.toRotationMatrix() - want).norm(), 1e-12);
+  auto x = Open("topics:\n  /att: {file: e.csv, type: orientation, euler: xyz, columns: [Euler_X, Euler_Y, Euler_Z], "
+                "units: deg}\n");
+  m = x->Next();
+  const Eigen::Quaterniond qx(m->values[3], m->values[0], m->values[1], m->values[2]);
+  const Eigen::Matrix3d want_xyz = (Eigen::AngleAxisd(10 * d, Eigen::Vector3d::UnitX()) *
+                                    Eigen::AngleAxisd(-20 * d, Eigen::Vector3d::UnitY()) *
+                                    Eigen::AngleAxisd(135 * d, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  EXPECT_LT((qx.toRotationMatrix() - want_xyz).norm(), 1e-12);
+  std::string e = ErrorOf("topics:\n  /att: {file: e.csv, type: orientation, euler: zyx, columns: [Euler_X, Euler_Y, Euler_Z]}\n");
+  EXPECT_NE(e.find("give the angles' unit (units: deg or rad)"), std::string::npos) << e;
+  e = ErrorOf("topics:\n  /att: {file: e.csv, type: position, euler: zyx, columns: [Euler_X, Euler_Y, Euler_Z], units: deg}\n");
+  EXPECT_NE(e.find("type must be orientation"), std::string::npos) << e;
+  e = ErrorOf("topics:\n  /att: {file: e.csv, type: orientation, euler: zyx, columns: [Euler_X, Euler_Y, Euler_Z], units: deg/s}\n");
+  EXPECT_NE(e.find("unknown unit 'deg/s' for column Euler_X of type orientation; it takes: rad, deg"), std::string::npos) << e;
+}
+
 TEST_F(CsvSourceTest, UnitsConvertValuesToSi) {
   test::WriteText(dir_.File("imu.csv"), "t,ax,ay,az,wx,wy,wz\n1,0,0.5,1,90,0,-180\n");
   auto s = Open("topics:\n  /imu: {file: imu.csv, type: imu, units: [g, g, g, deg/s, deg/s, deg/s]}\n");

@@ -290,6 +290,9 @@ TEST_F(RosbagSourceTest, OtherFieldsAndReceiveStamps) {
   EXPECT_EQ((*by["/posecov"][0].covariance)(2, 2), 0.01 * 15);
   EXPECT_EQ(by["/odom"][1].values, Eigen::Vector3d(8.7, -5.4, -0.3));
   EXPECT_EQ(by["/odom"][1].type, "position");
+  // A per-stream clock offset moves every stamp of that stream only.
+  auto shifted = ByTopic(ReadAll("file: all.bag\ntopics:\n  /posecov: {type: position, time_offset_s: 0.25}\n"));
+  EXPECT_EQ(shifted["/posecov"][0].stamp, Ns(kSec, 123456789) + 250000000);
   auto odom_pose = ByTopic(ReadAll("file: all.bag\ntopics:\n  /odom: {type: pose}\n"));
   EXPECT_EQ(odom_pose["/odom"][0].values.size(), 7);
   EXPECT_EQ(odom_pose["/odom"][0].covariance->rows(), 6);

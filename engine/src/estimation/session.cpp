@@ -155,7 +155,8 @@ void Session::Prepare() {
       if (t) routes_[t->name].push_back({Consumer::kTruth, static_cast<int>(b)});
     }
     for (const auto& [k, types] : std::vector<std::pair<std::string, std::vector<std::string>>>{
-             {"yaw_from", {"orientation", "pose"}}, {"position_from", {"position", "pose"}}}) {
+             {"yaw_from", {"orientation", "pose"}}, {"position_from", {"position", "pose"}},
+             {"attitude_from", {"orientation", "pose"}}}) {
       if (!bc.initial.Has(k)) continue;
       const std::string topic = bc.initial.String(k);
       const TopicInfo* t = find_topic(topic, bc.initial.Where(k), key + ".initial." + k);
@@ -281,6 +282,13 @@ void Session::Deliver(const Measurement& m) {
         BodyRuntime& br = bodies_[c.index];
         if (!m.frame_id.empty() && br.cfg->motion->plugin->d().takes_sensor_frame)
           CheckFrameId(m, br.cfg->motion->sensor_frame, {br.cfg->name}, "bodies." + br.cfg->name + ".motion");
+        if (!br.started && br.truth_first && *br.truth_first > m.stamp) {
+          // The first state needs the truth at its time: the states start at the first motion
+          // sample the truth covers (motion data that starts a few ms early is not an error).
+          ++stats_[br.motion_instance].measurements;
+          ++stats_[br.motion_instance].skipped["before the truth's first sample (initial.from: truth)"];
+          break;
+        }
         if (!br.started) {
           br.started = true;
           br.next_stamp = m.stamp + br.period;

@@ -99,6 +99,8 @@ class Session final : public FactorContext, public EstimatorHost {
     std::vector<int> followers;
     NavState initial_value;  ///< of the first state, before any solve
     std::optional<NavState> sensor_start;  ///< initial.from: sensors, computed by PreRead
+    std::optional<Time> truth_first;       ///< initial.from: truth: the truth's first stamp (PreRead)
+    std::optional<Eigen::Quaterniond> attitude_start;  ///< initial.attitude_from (PreRead)
   };
   /// Refuses a measurement whose frame_id is not the frame its consumer
   /// expects (the sensor_frame, or the body's frame when none is named).

@@ -21,6 +21,67 @@ std::optional<Measurement> Session::NextMeasurement() {
 }
 
 void Session::PreRead() {
+  // initial.from: truth: where the truth starts, so that states start where it covers the motion
+  // data (read ahead at most 60 s of data for it).
+  {
+    std::vector<int> need;
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      if (bodies_[b].cfg->initial.String("from") == "truth" && !bodies_[b].cfg->truth_topic.empty())
+        need.push_back(static_cast<int>(b));
+    std::optional<Time> t0;
+    std::size_t scanned = 0;
+    while (!need.empty()) {
+      for (; scanned < preread_.size() && !need.empty(); ++scanned) {
+        const Measurement& m = preread_[scanned];
+        for (auto it = need.begin(); it != need.end();)
+          if (m.topic == bodies_[*it].cfg->truth_topic) {
+            bodies_[*it].truth_first = m.stamp;
+            it = need.erase(it);
+          } else {
+            ++it;
+          }
+      }
+      if (need.empty()) break;
+      if (!preread_.empty() && preread_.back().stamp - preread_.front().stamp > FromSeconds(60.0)) break;
+      std::optional<Measurement> m = source_->Next();
+      if (!m) break;
+      if (!t0) t0 = m->stamp;
+      preread_.push_back(std::move(*m));
+    }
+  }
+  // initial.attitude_from: the first orientation of that topic, through its frame id's transform.
+  auto attitude_of = [&](const Measurement& m, const BodyConfig& bc) -> std::optional<Eigen::Quaterniond> {
+    const Eigen::VectorXd v = m.values.segment<4>(m.type == "pose" ? 3 : 0);
+    if (v.norm() < 0.5) return std::nullopt;  // an orientation of zero means "not given"
+    Eigen::Quaterniond q_WS(v(3), v(0), v(1), v(2));
+    q_WS.normalize();
+    Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();
+    if (!m.frame_id.empty() && NormalizeFrameId(m.frame_id) != bc.frame) {
+      std::string why;
+      if (auto sf = pipeline_.frames.Resolve(m.frame_id, {bc.frame}, &why)) q_BS = sf->q_BS;
+      else throw DataError(m.origin + ": bodies." + bc.name + ".initial: " + why);
+    }
+    return Eigen::Quaterniond(q_WS * q_BS.conjugate());
+  };
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const BodyConfig& bc = *bodies_[b].cfg;
+    if (!bc.initial.Has("attitude_from")) continue;
+    const std::string topic = bc.initial.String("attitude_from");
+    std::size_t k = 0;
+    while (!bodies_[b].attitude_start) {
+      if (k == preread_.size()) {
+        if (!preread_.empty() && preread_.back().stamp - preread_.front().stamp > FromSeconds(60.0)) break;
+        std::optional<Measurement> m = source_->Next();
+        if (!m) break;
+        preread_.push_back(std::move(*m));
+      }
+      const Measurement& m = preread_[k++];
+      if (m.topic == topic && (m.type == "orientation" || m.type == "pose")) bodies_[b].attitude_start = attitude_of(m, bc);
+    }
+    if (!bodies_[b].attitude_start)
+      throw DataError("bodies." + bc.name + ".initial.attitude_from: no orientation on '" + topic +
+                      "' in the first 60 s of data");
+  }
   struct Start {
     int body = -1;
     std::string imu_topic, yaw_topic, position_topic;
@@ -30,7 +91,6 @@ void Session::PreRead() {
     Eigen::Vector3d sum_f = Eigen::Vector3d::Zero(), sum_w = Eigen::Vector3d::Zero();
     double sum_f2 = 0, sum_w2 = 0;
     std::optional<Eigen::Quaterniond> q_WB;  ///< from yaw_from
-    std::string yaw_origin;
     std::optional<Eigen::Vector3d> p_W;      ///< from position_from
     bool Done() const {
       return first && n > 0 && (yaw_topic.empty() || q_WB) && (position_topic.empty() || p_W);
@@ -62,9 +122,13 @@ void Session::PreRead() {
   // Read ahead until every such body has its still span, its yaw and its
   // position, or 10 x the span has passed (a topic that says nothing).
   std::optional<Time> t0;
+  std::size_t next = 0;  // measurements already read ahead are looked at first
   while (!all_done()) {
-    std::optional<Measurement> m = source_->Next();
+    std::optional<Measurement> m;
+    if (next < preread_.size()) m = preread_[next];
+    else m = source_->Next();
     if (!m) break;
+    const bool fresh = next >= preread_.size();
     if (!t0) t0 = m->stamp;
     for (auto& s : starts) {
       const BodyConfig& bc = *bodies_[s.body].cfg;
@@ -85,25 +149,13 @@ void Session::PreRead() {
           ++s.n;
         }
       }
-      if (m->topic == s.yaw_topic && !s.q_WB && (m->type == "orientation" || m->type == "pose")) {
-        const Eigen::VectorXd v = m->values.segment<4>(m->type == "pose" ? 3 : 0);
-        if (v.norm() > 0.5) {  // an orientation of zero means "not given"
-          Eigen::Quaterniond q_WS(v(3), v(0), v(1), v(2));
-          q_WS.normalize();
-          Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();
-          if (!m->frame_id.empty() && NormalizeFrameId(m->frame_id) != bc.frame) {
-            std::string why;
-            if (auto sf = pipeline_.frames.Resolve(m->frame_id, {bc.frame}, &why)) q_BS = sf->q_BS;
-            else throw DataError(m->origin + ": bodies." + bc.name + ".initial.yaw_from: " + why);
-          }
-          s.q_WB = q_WS * q_BS.conjugate();
-          s.yaw_origin = m->origin;
-        }
-      }
+      if (m->topic == s.yaw_topic && !s.q_WB && (m->type == "orientation" || m->type == "pose"))
+        s.q_WB = attitude_of(*m, bc);
       if (m->topic == s.position_topic && !s.p_W && (m->type == "position" || m->type == "pose"))
         s.p_W = m->values.head<3>();
     }
-    preread_.push_back(std::move(*m));
+    if (fresh) preread_.push_back(std::move(*m));
+    ++next;
     if (t0 && preread_.back().stamp - *t0 > 10 * still + FromSeconds(10.0)) break;
   }
   for (auto& s : starts) {
@@ -130,7 +182,7 @@ void Session::PreRead() {
     const Eigen::Vector3d rpy_values = bc.initial.Vector3("attitude_rpy_deg") * M_PI / 180.0;
     const double yaw = s.q_WB ? so3::RollPitchYaw(s.q_WB->toRotationMatrix()).z() : rpy_values.z();
     NavState x;
-    x.q_WB = Eigen::Quaterniond(so3::FromRollPitchYaw(roll, pitch, yaw));
+    x.q_WB = br.attitude_start ? *br.attitude_start : Eigen::Quaterniond(so3::FromRollPitchYaw(roll, pitch, yaw));
     x.p_W = s.p_W ? *s.p_W : bc.initial.Vector3("position");
     x.v_W.setZero();
     x.ba = bc.initial.Vector3("accel_bias");
@@ -141,7 +193,8 @@ void Session::PreRead() {
     os << "from sensors: " << s.n << " IMU samples from " << FormatSeconds(*s.first) << " s over "
        << bc.initial.Double("still_s") << " s: roll " << roll * 180 / M_PI << ", pitch " << pitch * 180 / M_PI
        << ", yaw " << yaw * 180 / M_PI << " deg (" << (s.q_WB ? "from " + s.yaw_topic : std::string("configured"))
-       << "); gyro bias (" << w.x() << ", " << w.y() << ", " << w.z() << ") rad/s; |f| " << f.norm()
+       << ")" << (br.attitude_start ? "; attitude taken from " + bc.initial.String("attitude_from") + " instead" : "")
+       << "; gyro bias (" << w.x() << ", " << w.y() << ", " << w.z() << ") rad/s; |f| " << f.norm()
        << " m/s^2 (sd " << f_sd << "), rate sd " << w_sd << " rad/s; position "
        << (s.p_W ? "from " + s.position_topic : std::string("configured"));
     report_.initial_notes[bc.name] = os.str();
@@ -208,6 +261,7 @@ void Session::InitialiseNewStates() {
         const Eigen::Quaterniond q_values = x0.q_WB;
         x0 = *xt;
         if (!br.truth.has_attitude()) x0.q_WB = q_values;  // a position-only truth: attitude from initial.*
+        if (br.attitude_start) x0.q_WB = *br.attitude_start;
         if (br.cfg->position_only) x0.q_WB.setIdentity(), x0.v_W.setZero();
       }
       graph_.Set(states[0].ref, x0);

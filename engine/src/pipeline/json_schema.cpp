@@ -117,7 +117,8 @@ json Root(const PluginRegistry& registry, bool strict) {
         {"kind", {{"enum", {"nav", "position"}}, {"default", "nav"}}},
         {"motion", PluginSectionSchema(registry, PluginRole::kMotionModel, "plugin", motion_engine, strict)},
         {"states", ParamsJsonSchema(StatesSchema(), strict)},
-        {"truth", {{"type", "string"}, {"description", "truth topic (type pose)"}}},
+        {"truth", {{"type", "string"}, {"description", "truth topic (type pose or position)"}}},
+        {"truth_alignment", {{"enum", {"none", "se3", "sim3", "posyaw"}}, {"default", "none"}}},
         {"initial", ParamsJsonSchema(InitialSchema(), strict)},
         {"prior", ParamsJsonSchema(PriorSchema(), strict)}}}};
   json root = {

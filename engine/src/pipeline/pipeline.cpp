@@ -102,6 +102,8 @@ ParamSchema InitialSchema() {
   s.Double("still_s", "s", "from: sensors: the span of motion data at the start, taken as still").Default(1.0).Min(0, false).Max(600);
   s.String("yaw_from", "from: sensors: a source topic of type orientation or pose whose first measurement gives the yaw").Optional();
   s.String("position_from", "from: sensors: a source topic of type position or pose whose first measurement gives the position").Optional();
+  s.String("attitude_from", "from: sensors or truth: a source topic of type orientation or pose whose first measurement "
+           "gives the whole attitude (a start in motion, or a truth without attitude)").Optional();
   s.Enum("guess", {"predict", "truth"},
          "initial guess of the later states: predicted by the motion model, or from truth").Default("predict");
   s.Vector("attitude_rpy_deg", 3, "deg", "roll, pitch, yaw of R_WB (values)").Default({0, 0, 0});
@@ -334,6 +336,11 @@ void ParseBody(const Node::Entry& e, const PluginRegistry& registry, DiagnosticS
   if (b->initial.String("from") == "sensors" && !b->motion)
     sink.Add(in ? in->where : n.where, path + ".initial.from",
              "from: sensors reads the body's motion data (an IMU): the body has no motion model");
+  if (b->initial.Has("attitude_from") && b->initial.String("from") == "values")
+    sink.Add(b->initial.Where("attitude_from"), path + ".initial.attitude_from",
+             "attitude_from is read with from: sensors or from: truth");
+  if (b->initial.Has("attitude_from") && b->initial.Has("yaw_from"))
+    sink.Add(b->initial.Where("yaw_from"), path + ".initial.yaw_from", "give attitude_from or yaw_from, not both");
   if (b->initial.String("from") != "sensors")
     for (const char* k : {"yaw_from", "position_from"})
       if (b->initial.Has(k))
@@ -511,6 +518,19 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
       body_frames.push_back(b.frame);
     }
     p.frames = FrameTree::Parse(tree.Find("frames"), body_frames, sink);
+    // A motion model that declares gravity: its sign must fit the world frame (z up in enu, down in
+    // ned), which the start from sensors and the altimeter-style factors rely on.
+    for (const auto& b : p.bodies) {
+      if (!b.motion || !b.motion->params.Has("gravity")) continue;
+      const Eigen::VectorXd g = b.motion->params.Vector("gravity");
+      if (g.size() != 3 || g.head<2>().norm() > 0.1 * std::abs(g.z())) continue;  // not along z: not ours to judge
+      const bool down_is_minus_z = g.z() < 0;  // enu: gravity points to -z
+      if ((p.frame == "enu") != down_is_minus_z)
+        sink.Add(b.motion->params.Where("gravity"), "bodies." + b.name + ".motion.gravity",
+                 "gravity " + config::ShortNumber(g.z()) + " along z does not fit frame: " + p.frame + " (z " +
+                     (p.frame == "enu" ? "up: gravity [0, 0, -9.81]" : "down: gravity [0, 0, 9.81]") +
+                     "); fix the sign or set frame: " + (p.frame == "enu" ? "ned" : "enu"));
+    }
     for (auto& b : p.bodies)
       if (b.motion)
         ResolveSensorFrame(p, *b.motion, {b.name}, "bodies." + b.name + ".motion", sink, &b.motion->sensor_frame);
