@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "kestrel/so3.hpp"
@@ -82,6 +83,46 @@ TEST(StartFromSensors, ANotStillStartIsAWarning) {
             std::string::npos) << r.output;
 }
 
+TEST(StartFromSensors, AttitudeFromAnOrientationTopic) {
+  test::TempDir dir;
+  WriteStillData(dir, 0.0);
+  // An orientation topic (quaternion columns) saying roll 10, pitch -5, yaw -60 deg.
+  const Eigen::Quaterniond q(so3::FromRollPitchYaw(10 * M_PI / 180, -5 * M_PI / 180, -60 * M_PI / 180));
+  std::ostringstream att;
+  att.precision(15);
+  att << "t,qx,qy,qz,qw\n10.2," << q.x() << "," << q.y() << "," << q.z() << "," << q.w() << "\n";
+  test::WriteText(dir.File("att.csv"), att.str());
+  const std::string run = std::string(KESTREL_BIN) + " run " + dir.File("p.yaml") +
+                          " --set data.topics./att.file=att.csv --set data.topics./att.type=orientation";
+  auto r = test::RunCommand(run + " --set bodies.b.initial.attitude_from=/att -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  EXPECT_NE(s["bodies"]["b"]["initial"].get<std::string>().find("attitude taken from /att instead"), std::string::npos);
+  std::string tum = test::ReadText(dir.File("out/trajectory_b.tum"));
+  std::istringstream in(tum.substr(0, tum.find('\n')));
+  double t, x, y, z, qx, qy, qz, qw;
+  in >> t >> x >> y >> z >> qx >> qy >> qz >> qw;
+  EXPECT_LT(Eigen::Quaterniond(qw, qx, qy, qz).angularDistance(q), 2e-3);
+  // yaw_from takes only the yaw, on top of the levelling.
+  r = test::RunCommand(run + " --set bodies.b.initial.yaw_from=/att -o " + dir.File("out2"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  s = nlohmann::json::parse(test::ReadText(dir.File("out2/summary.json")));
+  EXPECT_NE(s["bodies"]["b"]["initial"].get<std::string>().find("yaw -60 deg (from /att)"), std::string::npos)
+      << s["bodies"]["b"]["initial"];
+  r = test::RunCommand(run + " --set bodies.b.initial.yaw_from=/att --set bodies.b.initial.attitude_from=/att -o " +
+                       dir.File("out3"));
+  EXPECT_NE(r.output.find("give attitude_from or yaw_from, not both"), std::string::npos) << r.output;
+}
+
+TEST(FrameAndGravity, AGravityAgainstTheFrameIsAnError) {
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " validate " + KESTREL_SOURCE_DIR +
+                            "/examples/figure8/pipeline.yaml --set frame=ned");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("bodies.uav.motion.gravity: gravity -9.81 along z does not fit frame: ned (z down: gravity "
+                          "[0, 0, 9.81]); fix the sign or set frame: enu"),
+            std::string::npos) << r.output;
+}
+
 // The figure-of-eight with its truth read as positions only.
 TEST(PositionTruth, MetricsWithoutAttitudeAndWithAnAlignment) {
   test::TempDir dir;
@@ -112,6 +153,25 @@ TEST(PositionTruth, MetricsWithoutAttitudeAndWithAnAlignment) {
   EXPECT_LE(jc["position_m"]["3d"]["rms"].get<double>(), jb["position_m"]["3d"]["rms"].get<double>() + 1e-12);
   EXPECT_LT(std::abs(jc["alignment_transform"]["rotation_rpy_deg"][2].get<double>()), 1.0);
   EXPECT_EQ(jc["alignment_transform"]["scale"].get<double>(), 1.0);
+}
+
+// initial.from: truth when the IMU starts 0.5 s before the truth: the states start where the truth does.
+TEST(PositionTruth, MotionDataBeforeTheTruthIsSkippedAndCounted) {
+  test::TempDir dir;
+  auto sim = test::RunCommand(std::string(KESTREL_SIM_BIN) + " --seed 4 --duration 10 -o " + dir.File("data"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  std::istringstream in(test::ReadText(dir.File("data/truth.csv")));
+  std::string line, out;
+  int row = 0;
+  while (std::getline(in, line))
+    if (row++ == 0 || row > 51) out += line + "\n";  // header, then from the 51st sample (0.5 s at 100 Hz)
+  test::WriteText(dir.File("data/truth.csv"), out);
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + KESTREL_SOURCE_DIR + "/examples/figure8/pipeline.yaml" +
+                            " --set data.dir=" + dir.File("data") + " -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  EXPECT_EQ(s["factors"]["uav.motion"]["skipped"]["before the truth's first sample (initial.from: truth)"], 100);
+  EXPECT_NEAR(s["bodies"]["uav"]["first_state_s"].get<double>(), 100.5, 1e-9);
 }
 
 }  // namespace
