@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -110,6 +112,84 @@ TEST(RobotLocalizationTest1Gps, TheFixesExposeTheImuHeading) {
   EXPECT_LT(tilt["factors"]["gps"]["chi2_per_dof"].get<double>(), 20.0);
   EXPECT_LT(tilt["factors"]["wheel_odometry"]["chi2_per_dof"].get<double>(), 2.0);
   EXPECT_LT((p_tilt.head<2>() - Eigen::Vector2d(11.31, -7.05)).norm(), 1.0) << p_tilt.transpose();
+}
+
+/// Rows of a CSV with a header, as name -> column.
+std::map<std::string, std::vector<double>> Columns(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::size_t k = 0;
+    for (std::string c; std::getline(r, c, ',') && k < names.size(); ++k) out[names[k]].push_back(std::stod(c));
+  }
+  return out;
+}
+
+/// 3D RMS of the smoothed states against the RTK (East, North, -Down), inside [from, to) and over all.
+std::pair<double, double> RtkRms(const std::string& states_csv, const std::string& gt_csv, double from, double to) {
+  auto a = Columns(test::ReadText(states_csv));
+  auto g = Columns(test::ReadText(gt_csv));
+  const auto& tg = g["time"];
+  auto interp = [&](const std::vector<double>& v, double t) {
+    std::size_t j = std::upper_bound(tg.begin(), tg.end(), t) - tg.begin();
+    j = std::min(std::max<std::size_t>(j, 1), tg.size() - 1);
+    const double w = (t - tg[j - 1]) / (tg[j] - tg[j - 1]);
+    return (1 - w) * v[j - 1] + w * v[j];
+  };
+  double sw = 0, sa = 0;
+  long nw = 0, na = 0;
+  for (std::size_t i = 0; i < a["t"].size(); ++i) {
+    const double t = a["t"][i];
+    if (t < tg.front() || t > tg.back()) continue;
+    const Eigen::Vector3d e(a["px"][i] - interp(g["East"], t), a["py"][i] - interp(g["North"], t),
+                            a["pz"][i] + interp(g["Down"], t));
+    sa += e.squaredNorm(), ++na;
+    if (t - tg.front() >= from && t - tg.front() < to) sw += e.squaredNorm(), ++nw;
+  }
+  return {std::sqrt(sw / std::max(nw, 1L)), std::sqrt(sa / std::max(na, 1L))};
+}
+
+// docs/datasets.md section 3: an 8 s RTK outage, smoothed through by the batch (measured on
+// StraightLine/path_2: 0.074 m inside the outage, 0.060 m over the path; bounds 2x).
+TEST(AnsflQuadrotor, TheBatchSmoothsThroughAnEightSecondRtkOutage) {
+  const std::string path = DataDir() + "/ansfl-quadrotor-mimu-rtk/StraightLine/path_2";
+  if (!std::filesystem::exists(path + "/IMU_1.csv")) GTEST_SKIP() << "no data: " << path << " (set KESTREL_DATA_DIR)";
+  test::TempDir dir;
+  const auto r = test::RunCommand(Kestrel() + " run " + KESTREL_SOURCE_DIR + "/configs/datasets/ansfl_quadrotor.yaml" +
+                                  " --set data.dir=" + path +
+                                  " --set streams.rtk_gap.from_s=3.5 --set streams.rtk_gap.to_s=11.5 -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto [in_outage, over_path] = RtkRms(dir.File("out/states_drone.csv"), path + "/GT.csv", 3.5, 11.5);
+  EXPECT_LT(in_outage, 0.15);
+  EXPECT_LT(over_path, 0.12);
+  auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  EXPECT_EQ(s["streams"]["rtk_gap"]["dropped"]["in the outage"], 8);
+  EXPECT_EQ(s["streams"]["rtk_1hz"]["emitted"], 15);
+}
+
+// The Horizontal path's IMU clock: with the full-rate RTK as priors, the fit is good only with the
+// IMU's stamps moved 0.76 s earlier (measured: RTK chi2/dof 0.49 at -0.76 s, 24 at 0, 7.6 at +0.3).
+TEST(AnsflQuadrotor, TheHorizontalPathsClockOffset) {
+  const std::string path = DataDir() + "/ansfl-quadrotor-mimu-rtk/Horizontal/path_1";
+  if (!std::filesystem::exists(path + "/IMU_1.csv")) GTEST_SKIP() << "no data: " << path << " (set KESTREL_DATA_DIR)";
+  test::TempDir dir;
+  auto chi2 = [&](const std::string& offset) {
+    const std::string out = dir.File("o" + offset);
+    const auto r = test::RunCommand(Kestrel() + " run " + KESTREL_SOURCE_DIR + "/configs/datasets/ansfl_quadrotor.yaml" +
+                                    " --set data.dir=" + path + " --set factors.rtk.topic=rtk" +
+                                    " --set data.topics./dot/imu.time_offset_s=" + offset +
+                                    " --set data.topics./dot/attitude.time_offset_s=" + offset + " -o " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(test::ReadText(out + "/summary.json"))["factors"]["rtk"]["chi2_per_dof"].get<double>();
+  };
+  EXPECT_LT(chi2("-0.76"), 1.0);
+  EXPECT_GT(chi2("0"), 10.0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <map>
 #include <sstream>
 
 #include "estimation/session.hpp"
@@ -25,16 +26,28 @@ void Session::PreRead() {
   // data (read ahead at most 60 s of data for it).
   {
     std::vector<int> need;
+    std::map<int, std::string> source_of;  // a derived truth stream: the source topic at its chain's start
     for (std::size_t b = 0; b < bodies_.size(); ++b)
-      if (bodies_[b].cfg->initial.String("from") == "truth" && !bodies_[b].cfg->truth_topic.empty())
+      if (bodies_[b].cfg->initial.String("from") == "truth" && !bodies_[b].cfg->truth_topic.empty()) {
         need.push_back(static_cast<int>(b));
+        std::string topic = bodies_[b].cfg->truth_topic;
+        for (bool found = true; found;) {
+          found = false;
+          for (const auto& sc : pipeline_.streams)
+            if (sc.name == topic) {
+              topic = sc.input;
+              found = true;
+            }
+        }
+        source_of[static_cast<int>(b)] = topic;
+      }
     std::optional<Time> t0;
     std::size_t scanned = 0;
     while (!need.empty()) {
       for (; scanned < preread_.size() && !need.empty(); ++scanned) {
         const Measurement& m = preread_[scanned];
         for (auto it = need.begin(); it != need.end();)
-          if (m.topic == bodies_[*it].cfg->truth_topic) {
+          if (m.topic == source_of[*it]) {
             bodies_[*it].truth_first = m.stamp;
             it = need.erase(it);
           } else {
