@@ -50,6 +50,7 @@ CsvSource::CsvSource(const SourceSetup& setup) {
     }
     opt.offset = FromSeconds(tp->Double("time_offset_s"));
     opt.euler = euler;
+    opt.duplicates = tp->String("duplicates");
     if (!euler.empty() && opt.scale.empty())
       tp->Fail("units", "give the angles' unit (units: deg or rad): Euler columns have no default");
     std::filesystem::path file = tp->String("file");
@@ -65,6 +66,13 @@ CsvSource::CsvSource(const SourceSetup& setup) {
     readers_.push_back(std::make_unique<TopicReader>(name, type, file.lexically_normal().string(), std::move(opt)));
   }
   for (auto& r : readers_) heads_.push_back(r->Next());
+}
+
+std::map<std::string, std::map<std::string, long>> CsvSource::Dropped() const {
+  std::map<std::string, std::map<std::string, long>> out;
+  for (std::size_t i = 0; i < readers_.size(); ++i)
+    if (!readers_[i]->dropped().empty()) out[topics_[i].name] = readers_[i]->dropped();
+  return out;
 }
 
 std::optional<Measurement> CsvSource::Next() {

@@ -14,6 +14,7 @@ class CsvSource final : public DataSource {
   explicit CsvSource(const SourceSetup& setup);
   std::vector<TopicInfo> Topics() const override { return topics_; }
   std::optional<Measurement> Next() override;
+  std::map<std::string, std::map<std::string, long>> Dropped() const override;
 
  private:
   std::vector<TopicInfo> topics_;

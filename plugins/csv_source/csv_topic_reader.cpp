@@ -105,6 +105,39 @@ bool TopicReader::ReadLine(std::string* line) {
 }
 
 std::optional<Measurement> TopicReader::Next() {
+  if (!started_) {
+    started_ = true;
+    ahead_ = ParseRow();
+  }
+  if (!ahead_) return std::nullopt;
+  Measurement current = std::move(*ahead_);
+  ahead_ = ParseRow();
+  // The row after the one returned: its stamp must be later (or the duplicate policy says what to do).
+  while (ahead_ && ahead_->stamp <= current.stamp) {
+    const bool same = ahead_->stamp == current.stamp;
+    const bool exact = same && ahead_->values == current.values && ahead_->label == current.label;
+    if (same && options_.duplicates == "drop_exact" && exact) {
+      ++dropped_["exact duplicate row (duplicates: drop_exact)"];
+      ahead_ = ParseRow();
+      continue;
+    }
+    if (same && options_.duplicates == "keep_last") {
+      ++dropped_["duplicated stamp, an earlier row replaced (duplicates: keep_last)"];
+      current = std::move(*ahead_);
+      ahead_ = ParseRow();
+      continue;
+    }
+    const bool converted = options_.offset != 0 || stamp_digits_ != 9;  // say it in the same unit as the previous
+    Fail("stamp " + Printable(ahead_stamp_text_) + (converted ? " (" + FormatSeconds(ahead_->stamp) + " s)" : std::string()) +
+         " is not after the previous row's (" + FormatSeconds(current.stamp) + " s): stamps must increase" +
+         (!same ? std::string()
+                : exact ? " (an exact duplicate row: duplicates: drop_exact drops such rows, keep_last keeps the last)"
+                        : " (the same stamp with other values: duplicates: keep_last keeps the last row)"));
+  }
+  return current;
+}
+
+std::optional<Measurement> TopicReader::ParseRow() {
   std::string line;
   if (!ReadLine(&line)) {
     if (rows_ == 0) Fail("the file has a header but no data rows");
@@ -133,13 +166,8 @@ std::optional<Measurement> TopicReader::Next() {
       Fail("stamp " + Printable(f[stamp_col_]) + " plus time_offset_s is past int64 nanoseconds");
     stamp = shifted;
   }
-  if (last_stamp_ && *stamp <= *last_stamp_) {
-    const bool converted = options_.offset != 0 || stamp_digits_ != 9;  // say it in the same unit as the previous
-    Fail("stamp " + Printable(f[stamp_col_]) + (converted ? " (" + FormatSeconds(*stamp) + " s)" : std::string()) +
-         " is not after the previous row's (" + FormatSeconds(*last_stamp_) + " s): stamps must increase");
-  }
+  ahead_stamp_text_ = f[stamp_col_];
   m.stamp = *stamp;
-  last_stamp_ = stamp;
   m.values.resize(static_cast<Eigen::Index>(value_cols_.size()));
   for (std::size_t k = 0; k < value_cols_.size(); ++k) {
     const std::string& s = f[value_cols_[k]];

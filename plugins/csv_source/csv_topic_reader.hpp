@@ -13,6 +13,7 @@
 #pragma once
 
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,14 +36,20 @@ class TopicReader {
     /// Orientation from three angle columns (about x, y, z): "zyx" R = Rz Ry Rx
     /// (roll, pitch, yaw; aerospace, Xsens), "xyz" R = Rx Ry Rz; "" none.
     std::string euler;
+    /// Rows with the stamp of the row before: "error", "drop_exact" (an exact copy is
+    /// dropped; other values are an error) or "keep_last" (the later row replaces it).
+    std::string duplicates = "error";
   };
   TopicReader(std::string topic, std::string type, std::string path, Options options);
   /// The next row as a measurement, or nullopt at the end of the file.
   std::optional<Measurement> Next();
+  /// Rows left out by the duplicate policy, by reason.
+  const std::map<std::string, long>& dropped() const { return dropped_; }
   const std::string& path() const { return path_; }
 
  private:
   [[noreturn]] void Fail(const std::string& what) const;
+  std::optional<Measurement> ParseRow();  ///< the next row, without the order check
   bool ReadLine(std::string* line);
 
   std::string topic_, type_, path_;
@@ -54,7 +61,10 @@ class TopicReader {
   std::vector<int> value_cols_;
   int label_col_ = -1;  ///< text column (type mode), or -1
   std::vector<std::string> header_;
-  std::optional<Time> last_stamp_;
+  bool started_ = false;
+  std::optional<Measurement> ahead_;  ///< the row after the one Next() returns
+  std::string ahead_stamp_text_;      ///< its stamp as written
+  std::map<std::string, long> dropped_;
   long rows_ = 0;
 };
 

@@ -25,6 +25,10 @@ kestrel::PluginDescriptor Describe() {
   Euler_Z], units: deg` reads the angles about x, y and z and delivers the quaternion of
   `R = Rz(z) Ry(y) Rx(x)` (`zyx`: roll, pitch, yaw, the aerospace and Xsens convention) or
   `R = Rx Ry Rz` (`xyz`). Quaternion columns need no `euler` (`columns: [qx, qy, qz, qw]`).
+- Duplicates: a row with the stamp of the row before is an error, unless the topic says
+  `duplicates: drop_exact` (an exact copy is dropped; the same stamp with other values is
+  still an error) or `duplicates: keep_last` (the later row replaces the earlier). What is
+  dropped is counted per topic under `data_dropped` in summary.json.
 - Blank lines and lines starting with `#` are skipped.
 - Errors name the file and line: stamps that do not increase, NaN or Inf, short or long
   rows, rows over 1 MiB (1,048,576 bytes), text where a number belongs (shown with control
@@ -46,6 +50,10 @@ any length are read in constant memory.)";
   topic.Enum("euler", {"zyx", "xyz"}, "type orientation from three angle columns (columns: [about x, about y, about z], "
              "units: deg or rad): zyx R = Rz(z) Ry(y) Rx(x) (roll, pitch, yaw: aerospace, Xsens), xyz R = Rx Ry Rz")
       .Optional();
+  topic.Enum("duplicates", {"error", "drop_exact", "keep_last"},
+             "a row with the previous row's stamp: an error; dropped if it is an exact copy (other values stay an "
+             "error); or it replaces the earlier row. Dropped rows are counted in summary.json (data_dropped)")
+      .Default("error");
   kestrel::ParamSchema stamp;
   stamp.String("column", "header name of the stamp column");
   stamp.Enum("unit", {"s", "ms", "us", "ns"}, "unit of the stamps (decimal numbers, parsed exactly)").Default("s");
@@ -54,7 +62,7 @@ any length are read in constant memory.)";
   topic.Double("time_offset_s", "s", "added to every stamp of the topic: a sensor clock 0.3 s behind the IMU's "
                "needs 0.3").Default(0.0).Min(-1e6).Max(1e6);
   d.schema.Path("dir", "folder holding the CSV files (relative to the pipeline file)").Default(".");
-  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, euler, stamp, time_offset_s}");
+  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, euler, duplicates, stamp, time_offset_s}");
   d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::csv::CsvSource>(s); };
   return d;
 }

@@ -28,10 +28,11 @@ void WriteStillData(const test::TempDir& dir, double rate_z) {
   }
   pos << "t,x,y,z\n";
   for (int k = 0; k <= 4; ++k) pos << 10 + k << ",1,2,3\n";
+  pos << "14,1,2,3\n";  // an exact duplicate of the last row (duplicates: drop_exact)
   test::WriteText(dir.File("p.yaml"),
                   "kestrel: 1\nname: still\n"
                   "data: {source: csv, dir: ., topics: {/imu: {file: imu.csv, type: imu}, "
-                  "/fix: {file: position.csv, type: position}}}\n"
+                  "/fix: {file: position.csv, type: position, duplicates: drop_exact}}}\n"
                   "bodies:\n  b:\n    motion: {plugin: imu_preintegration, topic: /imu, gravity: [0, 0, -9.81]}\n"
                   "    states: {rate_hz: 10}\n"
                   "    initial: {from: sensors, still_s: 1, attitude_rpy_deg: [0, 0, 30], position_from: /fix}\n"
@@ -51,6 +52,7 @@ TEST(StartFromSensors, LevelsFromTheSpecificForceAndTakesTheGyroBias) {
   EXPECT_NE(note.find("roll 10, pitch -5, yaw 30 deg (configured); gyro bias (0.01, -0.02, 0.005) rad/s"),
             std::string::npos) << note;
   EXPECT_NE(note.find("position from /fix"), std::string::npos) << note;
+  EXPECT_EQ(s["data_dropped"]["/fix"]["exact duplicate row (duplicates: drop_exact)"], 1);
   // The first state as solved: that attitude, the fix's position, the bias.
   std::istringstream csv(test::ReadText(dir.File("out/states_b.csv")));
   std::string header, row;

@@ -115,6 +115,36 @@ TEST_F(CsvSourceTest, MissingFileIsAConfigErrorAtTheKey) {
 // Issue 10: files as they come. The quadrotor set logs its gyro in deg/s (read as rad/s it
 // gave a silently wrong solution), others log stamps in ms under another name, and one
 // path's clock is 0.3 s behind the IMU's.
+TEST_F(CsvSourceTest, DuplicatePoliciesDropOrReplaceAndCount) {
+  test::WriteText(dir_.File("d.csv"), "t,x,y,z\n1,1,1,1\n1,1,1,1\n2,2,2,2\n2,5,5,5\n3,3,3,3\n");
+  std::string e = ErrorOf("topics:\n  /d: {file: d.csv, type: position}\n");
+  EXPECT_NE(e.find("d.csv:3: topic '/d': stamp 1 is not after the previous row's (1.000000000 s): stamps must increase (an exact "
+                   "duplicate row: duplicates: drop_exact drops such rows, keep_last keeps the last)"),
+            std::string::npos) << e;
+  e = ErrorOf("topics:\n  /d: {file: d.csv, type: position, duplicates: drop_exact}\n");
+  EXPECT_NE(e.find("d.csv:5: topic '/d': stamp 2 is not after the previous row's (2.000000000 s): stamps must increase (the same "
+                   "stamp with other values: duplicates: keep_last keeps the last row)"),
+            std::string::npos) << e;
+  auto s = Open("topics:\n  /d: {file: d.csv, type: position, duplicates: keep_last}\n");
+  std::vector<Measurement> out;
+  while (auto m = s->Next()) out.push_back(*m);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[1].values, Eigen::Vector3d(5, 5, 5));  // the later row of stamp 2
+  EXPECT_EQ(out[1].origin.substr(out[1].origin.size() - 2), ":5");
+  EXPECT_EQ(s->Dropped().at("/d").at("duplicated stamp, an earlier row replaced (duplicates: keep_last)"), 2);
+  test::WriteText(dir_.File("x.csv"), "t,x,y,z\n1,1,1,1\n1,1,1,1\n1,1,1,1\n2,2,2,2\n0.5,1,1,1\n");
+  auto x = Open("topics:\n  /x: {file: x.csv, type: position, duplicates: drop_exact}\n");
+  try {
+    while (x->Next()) {
+    }
+    FAIL() << "a stamp going back was accepted";
+  } catch (const Error& ex) {
+    EXPECT_NE(std::string(ex.what()).find("x.csv:6: topic '/x': stamp 0.5 is not after the previous row's (2.000000000 s): stamps "
+                                          "must increase"), std::string::npos) << ex.what();
+  }
+  EXPECT_EQ(x->Dropped().at("/x").at("exact duplicate row (duplicates: drop_exact)"), 2);
+}
+
 TEST_F(CsvSourceTest, EulerAngleColumnsGiveAnOrientation) {
   // The ansfl quadrotor's IMU files: time, Euler_X, Euler_Y, Euler_Z (deg), ...
   test::WriteText(dir_.File("e.csv"), "time,Euler_X,Euler_Y,Euler_Z,Acc_X\n0.0,10,-20,135,1\n0.1,0,0,0,1\n");

@@ -1,6 +1,7 @@
 // Role "data source": delivers measurements of all topics in time order.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ class DataSource {
   /// nullopt at the end. Throws DataError naming file and line (or message)
   /// on bad data.
   virtual std::optional<Measurement> Next() = 0;
+  /// Measurements the source left out on purpose (e.g. duplicate rows under
+  /// a topic's duplicate policy): topic -> reason -> count, for summary.json.
+  /// Default: none.
+  virtual std::map<std::string, std::map<std::string, long>> Dropped() const { return {}; }
 };
 
 }  // namespace kestrel

@@ -54,6 +54,7 @@ struct RunReport {
   long late_factors = 0;  ///< factors on states already marginalised (dropped, counted per instance)
   std::vector<InstanceStats> instances;
   std::vector<StreamStats> streams;
+  std::map<std::string, std::map<std::string, long>> source_dropped;  ///< DataSource::Dropped at the end
   std::map<std::string, std::string> initial_notes;  ///< body -> how its first state was found (from: sensors)
   double wall_seconds = 0;
   double read_seconds = 0;

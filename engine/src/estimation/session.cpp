@@ -270,6 +270,7 @@ void Session::Run() {
   ArchiveRemaining();
   report_.instances = stats_;
   for (const auto& s : streams_) report_.streams.push_back(s.stats);
+  report_.source_dropped = source_->Dropped();
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -186,6 +186,7 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
     total_factors += st.factors;
   }
   summary["total_factors"] = total_factors;
+  if (!rep.source_dropped.empty()) summary["data_dropped"] = rep.source_dropped;
   for (const auto& st : rep.streams)
     summary["streams"][st.name] = {{"plugin", st.plugin}, {"input", st.input}, {"measurements", st.measurements},
                                    {"emitted", st.emitted}, {"dropped", st.dropped}};
