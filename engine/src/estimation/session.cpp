@@ -133,6 +133,10 @@ void Session::Prepare() {
         sink.Add(bc.motion->topic_where, key + ".motion.topic",
                  "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" +
                      bc.motion->plugin->d().name + "' accepts " + Join(bc.motion->plugin->d().accepted_types));
+      if (t && bc.initial.String("from") == "sensors" && t->origin.rfind("streams.", 0) == 0)
+        sink.Add(bc.motion->topic_where, key + ".motion.topic",
+                 "'" + t->name + "' is a derived stream; initial.from: sensors reads the start of a source topic "
+                 "(give the motion model the source's IMU topic, or start from values)");
       if (t) {
         MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params,
                        bc.motion->sensor_frame.resolved};
