@@ -33,6 +33,7 @@ add_library(kestrel SHARED
   src/estimation/solve_report.cpp
   src/estimation/window_solver.cpp
   src/estimation/state_prior.cpp
+  src/evaluation/flag_agreement.cpp
   src/evaluation/trajectory_metrics.cpp
   src/evaluation/truth_track.cpp
   src/io/atomic_file.cpp

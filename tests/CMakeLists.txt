@@ -49,6 +49,7 @@ kestrel_test(engine_tests
   engine/latency_histogram_test.cpp
   engine/solution_health_test.cpp
   engine/frames_test.cpp
+  engine/flag_agreement_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.
@@ -136,7 +137,7 @@ kestrel_test(e2e_tests
   e2e/study_factor_errors_test.cpp
   e2e/gate_test.cpp
   e2e/study_factors_test.cpp
-  e2e/robust_loss_test.cpp
+  e2e/anchor_ranges_test.cpp
   e2e/experiment_test.cpp
   e2e/output_folder_test.cpp
   e2e/simulate_cli_test.cpp

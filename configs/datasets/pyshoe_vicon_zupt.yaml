@@ -16,10 +16,14 @@ data:
     /imu:   {variable: imu, type: imu}
     /vicon: {variable: gt, type: position}
     /zv_vicon: {variable: zv_vicon_opt, type: flag}
+    /zv_shoe: {variable: zv_shoe_opt, type: flag}   # PyShoe's own SHOE output, stored in the file
 streams:
-  # SHOE (Skog et al. 2010) with PyShoe's settings for this trial: window 5, sigma_a 0.01 m/s^2,
-  # sigma_g 0.1 deg/s, threshold G_shoe_opt of the file (2.75e6).
-  shoe: {plugin: stationary_detector, input: /imu, window: 5, sigma_accel: 0.01, sigma_gyro: 0.0017453, threshold: 2.75e+6}
+  # SHOE (Skog et al. 2010) as PyShoe runs it on its VICON set (process_error_vicon.py): blocks of
+  # 5 samples, sigma_a 0.00098 m/s^2, sigma_w 8.7266463e-5 rad/s, g 9.8029, and this trial's
+  # threshold G_shoe_opt (2.75e6). It reproduces zv_shoe_opt exactly (docs/datasets.md); its
+  # precision and recall against the Vicon stance labels are in summary.json (streams.shoe.reference).
+  shoe: {plugin: stationary_detector, input: /imu, window: 5, windowing: blocks, sigma_accel: 0.00098,
+         sigma_gyro: 8.7266463e-5, gravity: 9.8029, threshold: 2.75e+6, reference: /zv_vicon}
 frame: ned   # the accelerometer reads -9.8 on z at rest: z points down
 bodies:
   foot:

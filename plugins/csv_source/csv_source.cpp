@@ -51,6 +51,12 @@ CsvSource::CsvSource(const SourceSetup& setup) {
     opt.offset = FromSeconds(tp->Double("time_offset_s"));
     opt.euler = euler;
     opt.duplicates = tp->String("duplicates");
+    if (tp->Has("id_column")) opt.id_column = tp->String("id_column");
+    if (tp->Has("ids")) {
+      if (opt.id_column.empty()) tp->Fail("ids", "ids select rows by their id: name the id column with id_column: <column>");
+      opt.ids = tp->StringList("ids");
+      if (opt.ids.empty()) tp->Fail("ids", "list at least one id, or leave ids out to keep every row");
+    }
     if (!euler.empty() && opt.scale.empty())
       tp->Fail("units", "give the angles' unit (units: deg or rad): Euler columns have no default");
     std::filesystem::path file = tp->String("file");

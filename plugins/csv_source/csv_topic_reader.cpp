@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -27,6 +28,11 @@ std::vector<std::string> Split(const std::string& line) {
   }
   return out;
 }
+std::string JoinPrintable(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + Printable(s);
+  return out;
+}
 }  // namespace
 
 TopicReader::TopicReader(std::string topic, std::string type, std::string path, Options options)
@@ -35,11 +41,7 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path, 
   std::string line;
   if (!ReadLine(&line)) Fail("the file is empty (expected a header row)");
   header_ = Split(line);
-  auto have = [&] {
-    std::string h;
-    for (const auto& c : header_) h += (h.empty() ? "" : ", ") + Printable(c);
-    return h;
-  };
+  auto have = [&] { return JoinPrintable(header_); };
   if (!options_.stamp_column.empty()) {
     for (std::size_t i = 0; i < header_.size(); ++i)
       if (header_[i] == options_.stamp_column) stamp_col_ = static_cast<int>(i);
@@ -76,11 +78,16 @@ TopicReader::TopicReader(std::string topic, std::string type, std::string path, 
       if (header_[i] == mt->label_field) label_col_ = static_cast<int>(i);
     if (label_col_ < 0) missing += (missing.empty() ? "" : ", ") + mt->label_field;
   }
+  if (!options_.id_column.empty()) {
+    for (std::size_t i = 0; i < header_.size(); ++i)
+      if (header_[i] == options_.id_column) id_col_ = static_cast<int>(i);
+    if (id_col_ < 0) missing += (missing.empty() ? "" : ", ") + options_.id_column + " (id_column)";
+  }
   if (!missing.empty()) Fail("missing column(s) " + missing + " for type " + type_ + "; the header has: " + have());
 }
 
-void TopicReader::Fail(const std::string& what) const {
-  throw DataError(path_ + ":" + std::to_string(line_no_) + ": topic '" + topic_ + "': " + what);
+void TopicReader::FailAt(long line, const std::string& what) const {
+  throw DataError(path_ + ":" + std::to_string(line) + ": topic '" + topic_ + "': " + what);
 }
 
 bool TopicReader::ReadLine(std::string* line) {
@@ -105,45 +112,86 @@ bool TopicReader::ReadLine(std::string* line) {
 }
 
 std::optional<Measurement> TopicReader::Next() {
+  if (next_ready_ == ready_.size()) ReadGroup();
+  if (next_ready_ == ready_.size()) return std::nullopt;
+  return std::move(ready_[next_ready_++]);
+}
+
+std::string TopicReader::OrderError(const Row& row, Time previous, bool same, bool exact) const {
+  const bool converted = options_.offset != 0 || stamp_digits_ != 9;  // say it in the same unit as the previous
+  return "stamp " + Printable(row.stamp_text) + (converted ? " (" + FormatSeconds(row.m.stamp) + " s)" : std::string()) +
+         (id_col_ >= 0 ? " of id " + Printable(row.m.id) : std::string()) + " is not after the previous row's (" +
+         FormatSeconds(previous) + " s)" + (id_col_ >= 0 && same ? " of that id" : "") + ": stamps must increase" +
+         (!same ? std::string()
+                : exact ? " (an exact duplicate row: duplicates: drop_exact drops such rows, keep_last keeps the last)"
+                        : " (the same stamp with other values: duplicates: keep_last keeps the last row)");
+}
+
+void TopicReader::ReadGroup() {
+  ready_.clear();
+  next_ready_ = 0;
   if (!started_) {
     started_ = true;
     ahead_ = ParseRow();
   }
-  if (!ahead_) return std::nullopt;
-  Measurement current = std::move(*ahead_);
-  ahead_ = ParseRow();
-  // The row after the one returned: its stamp must be later (or the duplicate policy says what to do).
-  while (ahead_ && ahead_->stamp <= current.stamp) {
-    const bool same = ahead_->stamp == current.stamp;
-    const bool exact = same && ahead_->values == current.values && ahead_->label == current.label;
-    if (same && options_.duplicates == "drop_exact" && exact) {
-      ++dropped_["exact duplicate row (duplicates: drop_exact)"];
-      ahead_ = ParseRow();
-      continue;
-    }
-    if (same && options_.duplicates == "keep_last") {
-      ++dropped_["duplicated stamp, an earlier row replaced (duplicates: keep_last)"];
-      current = std::move(*ahead_);
-      ahead_ = ParseRow();
-      continue;
-    }
-    const bool converted = options_.offset != 0 || stamp_digits_ != 9;  // say it in the same unit as the previous
-    Fail("stamp " + Printable(ahead_stamp_text_) + (converted ? " (" + FormatSeconds(ahead_->stamp) + " s)" : std::string()) +
-         " is not after the previous row's (" + FormatSeconds(current.stamp) + " s): stamps must increase" +
-         (!same ? std::string()
-                : exact ? " (an exact duplicate row: duplicates: drop_exact drops such rows, keep_last keeps the last)"
-                        : " (the same stamp with other values: duplicates: keep_last keeps the last row)"));
+  if (!ahead_) return;
+  // All rows of one stamp; the next stamp must be later.
+  std::vector<Row> group;
+  group.push_back(std::move(*ahead_));
+  const Time stamp = group.front().m.stamp;
+  while ((ahead_ = ParseRow()) && ahead_->m.stamp == stamp) {
+    if (group.size() == kMaxRowsPerStamp)
+      Fail("more than " + std::to_string(kMaxRowsPerStamp) + " rows with the stamp " + Printable(ahead_->stamp_text));
+    group.push_back(std::move(*ahead_));
   }
-  return current;
+  if (ahead_ && ahead_->m.stamp < stamp) FailAt(ahead_->line, OrderError(*ahead_, stamp, false, false));
+  // The duplicate policy, per id: the first row of an id keeps its place in the
+  // delivery order; keep_last gives that place the id's last row.
+  std::vector<std::size_t> kept;         // indices into group, in delivery order
+  std::map<std::string, std::size_t> slot;  // id -> index into kept
+  for (std::size_t i = 0; i < group.size(); ++i) {
+    const Row& row = group[i];
+    const auto [it, is_new] = slot.emplace(row.m.id, kept.size());
+    if (is_new) {
+      kept.push_back(i);
+      continue;
+    }
+    const std::size_t k = it->second;
+    const Row& first = group[kept[k]];
+    const bool exact = row.m.values == first.m.values && row.m.label == first.m.label;
+    if (options_.duplicates == "drop_exact" && exact) {
+      ++dropped_["exact duplicate row (duplicates: drop_exact)"];
+    } else if (options_.duplicates == "keep_last") {
+      ++dropped_["duplicated stamp, an earlier row replaced (duplicates: keep_last)"];
+      kept[k] = i;
+    } else {
+      FailAt(row.line, OrderError(row, stamp, true, exact));
+    }
+  }
+  for (std::size_t i : kept) ready_.push_back(std::move(group[i].m));
 }
 
-std::optional<Measurement> TopicReader::ParseRow() {
+std::optional<TopicReader::Row> TopicReader::ParseRow() {
   std::string line;
-  if (!ReadLine(&line)) {
-    if (rows_ == 0) Fail("the file has a header but no data rows");
-    return std::nullopt;
+  std::vector<std::string> f;
+  while (true) {
+    if (!ReadLine(&line)) {
+      if (rows_ == 0 && !options_.ids.empty()) {
+        Fail("no rows of the id(s) this topic keeps (ids: [" + JoinPrintable(options_.ids) + "]) in column " +
+             Printable(options_.id_column) +
+             (ids_seen_.empty() ? std::string("; the file has no data rows")
+                                : "; the ids in the file: " + JoinPrintable(ids_seen_)));
+      }
+      if (rows_ == 0) Fail("the file has a header but no data rows");
+      return std::nullopt;
+    }
+    f = Split(line);
+    if (id_col_ < 0 || options_.ids.empty() || f.size() <= static_cast<std::size_t>(id_col_)) break;
+    const std::string& id = f[id_col_];
+    if (ids_seen_.size() < 32 && std::find(ids_seen_.begin(), ids_seen_.end(), id) == ids_seen_.end())
+      ids_seen_.push_back(id);
+    if (std::find(options_.ids.begin(), options_.ids.end(), id) != options_.ids.end()) break;
   }
-  std::vector<std::string> f = Split(line);
   if (f.size() < header_.size())
     Fail("short row: " + std::to_string(f.size()) + " fields, the header has " + std::to_string(header_.size()));
   if (f.size() > header_.size())
@@ -166,7 +214,9 @@ std::optional<Measurement> TopicReader::ParseRow() {
       Fail("stamp " + Printable(f[stamp_col_]) + " plus time_offset_s is past int64 nanoseconds");
     stamp = shifted;
   }
-  ahead_stamp_text_ = f[stamp_col_];
+  Row row;
+  row.line = line_no_;
+  row.stamp_text = f[stamp_col_];
   m.stamp = *stamp;
   m.values.resize(static_cast<Eigen::Index>(value_cols_.size()));
   for (std::size_t k = 0; k < value_cols_.size(); ++k) {
@@ -187,8 +237,13 @@ std::optional<Measurement> TopicReader::ParseRow() {
     m.values << q.x(), q.y(), q.z(), q.w();
   }
   if (label_col_ >= 0) m.label = f[label_col_];
+  if (id_col_ >= 0) {
+    m.id = f[id_col_];
+    if (m.id.empty()) Fail("column " + Printable(options_.id_column) + " (id_column): the id is empty");
+  }
   ++rows_;
-  return m;
+  row.m = std::move(m);
+  return row;
 }
 
 }  // namespace kestrel::csv

@@ -29,6 +29,13 @@ kestrel::PluginDescriptor Describe() {
   `duplicates: drop_exact` (an exact copy is dropped; the same stamp with other values is
   still an error) or `duplicates: keep_last` (the later row replaces the earlier). What is
   dropped is counted per topic under `data_dropped` in summary.json.
+- One file, several sensors: `id_column: anchor` reads that column as text into each
+  measurement's id (e.g. the UWB anchor of a range; uwb_range's `anchors:` table is keyed
+  by it), and `ids: [A1, A2]` keeps only those ids' rows, so one file can feed several
+  topics (one per id or group of ids; each reads the file on its own). Rows of one stamp
+  with different ids are not duplicates: stamps must increase per id and may not go back
+  in the file, and the duplicate policy applies per id. A topic whose ids never occur is
+  an error naming the ids found.
 - Blank lines and lines starting with `#` are skipped.
 - Errors name the file and line: stamps that do not increase, NaN or Inf, short or long
   rows, rows over 1 MiB (1,048,576 bytes), text where a number belongs (shown with control
@@ -54,6 +61,9 @@ any length are read in constant memory.)";
              "a row with the previous row's stamp: an error; dropped if it is an exact copy (other values stay an "
              "error); or it replaces the earlier row. Dropped rows are counted in summary.json (data_dropped)")
       .Default("error");
+  topic.String("id_column", "text column whose value is each measurement's id (the anchor, sensor or link it "
+               "comes from), e.g. for uwb_range's anchors table").Optional();
+  topic.StringList("ids", "with id_column: keep only the rows of these ids (one file, several topics)").Optional();
   kestrel::ParamSchema stamp;
   stamp.String("column", "header name of the stamp column");
   stamp.Enum("unit", {"s", "ms", "us", "ns"}, "unit of the stamps (decimal numbers, parsed exactly)").Default("s");
@@ -62,7 +72,7 @@ any length are read in constant memory.)";
   topic.Double("time_offset_s", "s", "added to every stamp of the topic: a sensor clock 0.3 s behind the IMU's "
                "needs 0.3").Default(0.0).Min(-1e6).Max(1e6);
   d.schema.Path("dir", "folder holding the CSV files (relative to the pipeline file)").Default(".");
-  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, euler, duplicates, stamp, time_offset_s}");
+  d.schema.Map("topics", topic, "topic name -> {file, type, columns, units, euler, duplicates, id_column, ids, stamp, time_offset_s}");
   d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::csv::CsvSource>(s); };
   return d;
 }

@@ -1,5 +1,8 @@
 // Plugin "uwb_range": UWB ranges between two bodies (the UAV and the UGV),
 // or from a body to a fixed anchor.
+#include <map>
+
+#include "kestrel/error.hpp"
 #include "kestrel/plugin.hpp"
 #include "range_residual.hpp"
 
@@ -15,10 +18,17 @@ class UwbRange final : public kestrel::FactorPlugin {
         l_b_(s.params.Vector3("antenna_b")),
         has_anchor_(s.params.Has("anchor")) {
     if (has_anchor_) anchor_ = s.params.Vector3("anchor");
+    if (s.params.Has("anchors")) {
+      if (has_anchor_) s.params.Fail("anchors", "give one fixed anchor (anchor:) or a table of them (anchors:), not both");
+      for (const auto& [id, a] : s.params.Map("anchors")) anchors_[id] = a->Vector3("position");
+      if (anchors_.empty()) s.params.Fail("anchors", "the table is empty: {<id>: {position: [x, y, z]}, ...}");
+      if (bodies_.size() != 1) s.params.Fail("anchors", "fixed anchors go with body: <name>, not between: [a, b]");
+    }
     if (has_anchor_ && bodies_.size() != 1)
       s.params.Fail("anchor", "a fixed anchor goes with body: <name>, not between: [a, b]");
-    if (!has_anchor_ && bodies_.size() != 2)
-      s.params.Fail("sigma", "uwb_range needs between: [<body>, <body>], or body: <name> with anchor: [x, y, z]");
+    if (!has_anchor_ && anchors_.empty() && bodies_.size() != 2)
+      s.params.Fail("sigma", "uwb_range needs between: [<body>, <body>], or body: <name> with anchor: [x, y, z] or "
+                             "anchors: {<id>: {position: [x, y, z]}}");
   }
 
   void OnMeasurement(const kestrel::Measurement& m, kestrel::FactorContext& ctx) override {
@@ -26,15 +36,37 @@ class UwbRange final : public kestrel::FactorPlugin {
     if (z < 0)
       throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': range " + std::to_string(z) +
                                " m is negative");
-    auto r = has_anchor_ ? std::make_unique<kestrel::uwb_range::RangeResidual>(
-                               kestrel::uwb_range::RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_))
-                         : std::make_unique<kestrel::uwb_range::RangeResidual>(z, sigma_, l_a_, l_b_);
+    using kestrel::uwb_range::RangeResidual;
+    std::unique_ptr<RangeResidual> r;
+    if (!anchors_.empty()) {
+      r = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, AnchorOf(m)));
+    } else if (has_anchor_) {
+      r = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_));
+    } else {
+      r = std::make_unique<RangeResidual>(z, sigma_, l_a_, l_b_);
+    }
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
   }
 
  private:
+  /// The anchors table's entry for the measurement's id.
+  const Eigen::Vector3d& AnchorOf(const kestrel::Measurement& m) const {
+    if (m.id.empty())
+      throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': the range has no anchor id; anchors: is keyed "
+                               "by the measurement's id (the CSV topic's id_column: <column>)");
+    const auto it = anchors_.find(m.id);
+    if (it == anchors_.end()) {
+      std::string known;
+      for (const auto& [id, p] : anchors_) known += (known.empty() ? "" : ", ") + id;
+      throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': anchor id " + kestrel::Printable(m.id) +
+                               " is not in the anchors table (" + known + ")");
+    }
+    return it->second;
+  }
+
   std::string instance_;
   std::vector<int> bodies_;
+  std::map<std::string, Eigen::Vector3d> anchors_;
   double sigma_;
   Eigen::Vector3d l_a_, l_b_, anchor_ = Eigen::Vector3d::Zero();
   bool has_anchor_;
@@ -52,8 +84,11 @@ kestrel::PluginDescriptor Describe() {
 - `between: [uav, ugv]`: ranges between two bodies. In the study the UGV is a body of
   `kind: position` whose states follow the UAV's (`states: {follow: uav}`), with its own
   position priors from its odometry (a `position_prior` instance on the UGV).
-- `body: uav` with `anchor: [x, y, z]`: ranges to one fixed, known anchor (world frame);
-  use one instance (and topic) per anchor.
+- `body: uav` with `anchor: [x, y, z]`: ranges to one fixed, known anchor (world frame).
+- `body: uav` with `anchors: {A1: {position: [x, y, z]}, A2: ...}`: ranges to several fixed
+  anchors from one topic, one sigma for all; each range's anchor is its measurement id (a CSV
+  topic with `id_column: anchor`). A range whose id is missing or not in the table stops the
+  run, naming the file, line and the table's ids.
 
 A negative range is a data error (the run stops, naming the file and line).
 Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.)";
@@ -62,6 +97,10 @@ Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.)";
   d.schema.Vector("antenna_b", 3, "m", "antenna position in the frame of the second body").Default({0, 0, 0});
   d.schema.Vector("anchor", 3, "m", "fixed anchor position in the world frame (with body: instead of between:)")
       .Optional();
+  kestrel::ParamSchema anchor;
+  anchor.Vector("position", 3, "m", "anchor position in the world frame");
+  d.schema.Map("anchors", anchor, "anchor id -> {position}: fixed anchors keyed by the measurement id (CSV id_column), "
+               "with body: instead of between:").Optional();
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<UwbRange>(s); };
   return d;
 }

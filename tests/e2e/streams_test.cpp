@@ -74,5 +74,46 @@ TEST_F(Streams, BadStreamsAreClearErrors) {
             std::string::npos) << r.output;
 }
 
+// A flag stream's agreement with a reference flag topic (streams.X.reference): against an
+// identical detector every flag agrees; against a stricter one (a lower threshold flags
+// less) the stricter's flags are a subset, so precision is 1 and recall below 1.
+TEST_F(Streams, AFlagStreamIsComparedWithItsReference) {
+  const std::string zv = "--set streams.zv.plugin=stationary_detector --set streams.zv.input=/uav/imu "
+                         "--set streams.zv.threshold=1e5 ";
+  auto r = Run(zv + "--set streams.same.plugin=stationary_detector --set streams.same.input=/uav/imu "
+                    "--set streams.same.threshold=1e5 --set streams.same.reference=zv "
+                    "--set streams.strict.plugin=stationary_detector --set streams.strict.input=/uav/imu "
+                    "--set streams.strict.threshold=2e4 --set streams.strict.reference=zv", "ref");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto s = nlohmann::json::parse(test::ReadText(dir_->File("ref/summary.json")));
+  const auto& same = s["streams"]["same"]["reference"];
+  EXPECT_EQ(same["topic"], "zv");
+  EXPECT_EQ(same["compared"], s["streams"]["same"]["emitted"]);
+  EXPECT_EQ(same["false_positive"], 0);
+  EXPECT_EQ(same["false_negative"], 0);
+  const auto& strict = s["streams"]["strict"]["reference"];
+  const long reference_still = strict["true_positive"].get<long>() + strict["false_negative"].get<long>();
+  ASSERT_GT(reference_still, 100) << "the figure-of-eight has no still IMU windows at this threshold";
+  EXPECT_EQ(strict["false_positive"], 0);
+  EXPECT_EQ(strict["precision"], 1.0);
+  EXPECT_LT(strict["recall"].get<double>(), 1.0);
+  EXPECT_EQ(strict["compared"], s["streams"]["strict"]["emitted"]);
+}
+
+TEST_F(Streams, ABadReferenceIsAClearError) {
+  const std::string zv = "--set streams.zv.plugin=stationary_detector --set streams.zv.input=/uav/imu ";
+  auto r = Run(zv + "--set streams.zv.reference=/uav/position", "r1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("streams.zv.reference: topic '/uav/position' carries position measurements; a reference is a "
+                          "flag topic"), std::string::npos) << r.output;
+  r = Run(zv + "--set streams.zv.reference=labels", "r2");
+  EXPECT_NE(r.output.find("streams.zv.reference: no topic 'labels' (a source topic, or a stream declared above this one)"),
+            std::string::npos) << r.output;
+  r = Run("--set streams.d.plugin=decimate --set streams.d.input=/uav/position --set streams.d.every=2 " + zv +
+          "--set streams.d.reference=zv", "r3");
+  EXPECT_NE(r.output.find("streams.d.reference: the stream emits position measurements; only a flag stream has a "
+                          "reference"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace kestrel

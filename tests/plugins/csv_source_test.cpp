@@ -145,6 +145,48 @@ TEST_F(CsvSourceTest, DuplicatePoliciesDropOrReplaceAndCount) {
   EXPECT_EQ(x->Dropped().at("/x").at("exact duplicate row (duplicates: drop_exact)"), 2);
 }
 
+// Issue 10: one file, several anchors. Rows of one stamp with different ids are not
+// duplicates; the order and duplicate checks hold per id; ids select rows.
+TEST_F(CsvSourceTest, AnIdColumnSplitsOneFileIntoSensors) {
+  test::WriteText(dir_.File("u.csv"), "t,anchor,range\n1,A1,5\n1,A2,6\n2,A2,7\n2,A1,8\n2,A1,8\n3,A3,9\n");
+  // One topic: every row, with its id; the exact duplicate of A1 at 2 dropped.
+  auto s = Open("topics:\n  /uwb: {file: u.csv, type: range, id_column: anchor, duplicates: drop_exact}\n");
+  std::vector<std::string> ids;
+  std::vector<double> ranges;
+  while (auto m = s->Next()) ids.push_back(m->id), ranges.push_back(m->values[0]);
+  EXPECT_EQ(ids, (std::vector<std::string>{"A1", "A2", "A2", "A1", "A3"}));
+  EXPECT_EQ(ranges, (std::vector<double>{5, 6, 7, 8, 9}));
+  EXPECT_EQ(s->Dropped().at("/uwb").at("exact duplicate row (duplicates: drop_exact)"), 1);
+  // Without the policy the duplicate of A1 is an error at its line, naming the id.
+  std::string e = ErrorOf("topics:\n  /uwb: {file: u.csv, type: range, id_column: anchor}\n");
+  EXPECT_NE(e.find("u.csv:6: topic '/uwb': stamp 2 of id A1 is not after the previous row's (2.000000000 s) of that id"),
+            std::string::npos) << e;
+  // Two topics from the one file, by id; keep_last applies within an id.
+  auto two = Open("topics:\n  /a1: {file: u.csv, type: range, id_column: anchor, ids: [A1], duplicates: keep_last}\n"
+                  "  /a23: {file: u.csv, type: range, id_column: anchor, ids: [A2, A3]}\n");
+  std::vector<std::pair<std::string, double>> got;
+  while (auto m = two->Next()) got.emplace_back(m->topic, m->values[0]);
+  EXPECT_EQ(got, (std::vector<std::pair<std::string, double>>{
+                     {"/a1", 5}, {"/a23", 6}, {"/a1", 8}, {"/a23", 7}, {"/a23", 9}}));
+  // A stamp going back is an error even when its id is new.
+  test::WriteText(dir_.File("b.csv"), "t,anchor,range\n2,A1,5\n1,A2,6\n");
+  e = ErrorOf("topics:\n  /uwb: {file: b.csv, type: range, id_column: anchor}\n");
+  EXPECT_NE(e.find("b.csv:3: topic '/uwb': stamp 1 of id A2 is not after the previous row's (2.000000000 s): stamps must"),
+            std::string::npos) << e;
+  // Ids that never occur; an id column that does not exist; an empty id; ids without a column.
+  e = ErrorOf("topics:\n  /uwb: {file: u.csv, type: range, id_column: anchor, ids: [A9]}\n");
+  EXPECT_NE(e.find("u.csv:7: topic '/uwb': no rows of the id(s) this topic keeps (ids: [A9]) in column anchor; the ids in "
+                   "the file: A1, A2, A3"), std::string::npos) << e;
+  e = ErrorOf("topics:\n  /uwb: {file: u.csv, type: range, id_column: tag}\n");
+  EXPECT_NE(e.find("missing column(s) tag (id_column) for type range; the header has: t, anchor, range"),
+            std::string::npos) << e;
+  test::WriteText(dir_.File("c.csv"), "t,anchor,range\n1,,5\n");
+  e = ErrorOf("topics:\n  /uwb: {file: c.csv, type: range, id_column: anchor}\n");
+  EXPECT_NE(e.find("c.csv:2: topic '/uwb': column anchor (id_column): the id is empty"), std::string::npos) << e;
+  e = ErrorOf("topics:\n  /uwb: {file: u.csv, type: range, ids: [A1]}\n");
+  EXPECT_NE(e.find("ids select rows by their id: name the id column with id_column: <column>"), std::string::npos) << e;
+}
+
 TEST_F(CsvSourceTest, EulerAngleColumnsGiveAnOrientation) {
   // The ansfl quadrotor's IMU files: time, Euler_X, Euler_Y, Euler_Z (deg), ...
   test::WriteText(dir_.File("e.csv"), "time,Euler_X,Euler_Y,Euler_Z,Acc_X\n0.0,10,-20,135,1\n0.1,0,0,0,1\n");

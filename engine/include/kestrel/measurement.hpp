@@ -27,6 +27,11 @@ struct Measurement {
   /// message's header.frame_id for sensor-frame types); "" otherwise. The
   /// engine checks it against the consumer's `sensor_frame:`.
   std::string frame_id;
+  /// Which of several sensors, anchors or links of one topic the sample comes
+  /// from (a CSV topic's `id_column`, e.g. the UWB anchor of a range); "" when
+  /// the topic has one. Factors that key a table by it (uwb_range `anchors:`)
+  /// say so in their documentation.
+  std::string id;
 };
 
 /// A standard measurement type: a name and the ordered field names of its value

@@ -5,11 +5,13 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "estimation/latency_histogram.hpp"
 #include "estimation/solve_report.hpp"
+#include "evaluation/flag_agreement.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "kestrel/nav_state.hpp"
 
@@ -36,6 +38,7 @@ struct StreamStats {
   long measurements = 0;  ///< read from the input
   long emitted = 0;
   std::map<std::string, long> dropped;  ///< reason -> count
+  std::optional<FlagAgreementCounts> agreement;  ///< with streams.X.reference
 };
 
 struct RunReport {

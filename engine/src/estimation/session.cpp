@@ -100,6 +100,21 @@ void Session::Prepare() {
       collect(e);
       continue;
     }
+    if (!sc.reference.empty()) {
+      auto ref = topics.find(sc.reference);
+      if (ref == topics.end() || ref->second.type != "flag" || sr.type != "flag" || sc.reference == sc.name) {
+        sink.Add(sc.reference_where, key + ".reference",
+                 sr.type != "flag" ? "the stream emits " + sr.type + " measurements; only a flag stream has a reference"
+                 : sc.reference == sc.name ? "a stream cannot be its own reference"
+                 : ref == topics.end()
+                     ? "no topic '" + sc.reference + "' (a source topic, or a stream declared above this one); topics: " +
+                           Join(topic_names)
+                     : "topic '" + sc.reference + "' carries " + ref->second.type + " measurements; a reference is a flag topic");
+        continue;
+      }
+      sr.agreement.emplace(sc.reference);
+      routes_[sc.reference].push_back({Consumer::kStreamReference, static_cast<int>(streams_.size())});
+    }
     routes_[sc.input].push_back({Consumer::kStream, static_cast<int>(streams_.size())});
     topics[sc.name] = TopicInfo{sc.name, sr.type, key};
     topic_names.push_back(sc.name);
@@ -273,7 +288,13 @@ void Session::Run() {
   estimator_->Finish(*this);
   ArchiveRemaining();
   report_.instances = stats_;
-  for (const auto& s : streams_) report_.streams.push_back(s.stats);
+  for (auto& s : streams_) {
+    if (s.agreement) {
+      s.agreement->Finish();
+      s.stats.agreement = s.agreement->counts();
+    }
+    report_.streams.push_back(s.stats);
+  }
   report_.source_dropped = source_->Dropped();
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -318,6 +339,9 @@ void Session::Deliver(const Measurement& m) {
       case Consumer::kStream:
         RunStream(static_cast<std::size_t>(c.index), &m);
         break;
+      case Consumer::kStreamReference:
+        streams_[c.index].agreement->Reference(m);
+        break;
     }
   }
 }
@@ -354,6 +378,7 @@ void Session::RunStream(std::size_t index, const Measurement* input) {
                         std::to_string(mt->fields.size()));
     if (m.origin.find(via) == std::string::npos) m.origin += via;
     ++sr.stats.emitted;
+    if (sr.agreement) sr.agreement->Flag(m.stamp, m.values[0] != 0.0);
     Deliver(m);
   }
 }

@@ -30,6 +30,7 @@
 #include "graph/graph.hpp"
 #include "kestrel/data_source.hpp"
 #include "kestrel/factor_context.hpp"
+#include "evaluation/flag_agreement.hpp"
 #include "kestrel/stream_processor.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -113,6 +114,7 @@ class Session final : public FactorContext, public EstimatorHost {
     std::string type;  ///< of the emitted measurements
     StreamStats stats;
     Time last = std::numeric_limits<Time>::min();  ///< stamp of the last emitted
+    std::optional<FlagAgreement> agreement;  ///< with streams.X.reference
   };
   /// Runs stream `index` on `input` (nullptr: its Finish) and delivers what it emits.
   void RunStream(std::size_t index, const Measurement* input);
@@ -137,7 +139,7 @@ class Session final : public FactorContext, public EstimatorHost {
     std::string origin;
   };
   struct Consumer {
-    enum Kind { kMotion, kFactor, kTruth, kStream } kind;
+    enum Kind { kMotion, kFactor, kTruth, kStream, kStreamReference } kind;
     int index;
   };
 

@@ -187,9 +187,30 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
   }
   summary["total_factors"] = total_factors;
   if (!rep.source_dropped.empty()) summary["data_dropped"] = rep.source_dropped;
-  for (const auto& st : rep.streams)
-    summary["streams"][st.name] = {{"plugin", st.plugin}, {"input", st.input}, {"measurements", st.measurements},
-                                   {"emitted", st.emitted}, {"dropped", st.dropped}};
+  for (const auto& st : rep.streams) {
+    json js = {{"plugin", st.plugin}, {"input", st.input}, {"measurements", st.measurements},
+               {"emitted", st.emitted}, {"dropped", st.dropped}};
+    if (st.agreement) {
+      const FlagAgreementCounts& a = *st.agreement;
+      auto ratio = [](long num, long den) { return den > 0 ? json(static_cast<double>(num) / den) : json(nullptr); };
+      js["reference"] = {
+          {"topic", a.reference},
+          {"compared", a.compared()},
+          {"true_positive", a.true_positive},
+          {"false_positive", a.false_positive},
+          {"false_negative", a.false_negative},
+          {"true_negative", a.true_negative},
+          {"precision", ratio(a.true_positive, a.true_positive + a.false_positive)},
+          {"recall", ratio(a.true_positive, a.true_positive + a.false_negative)},
+          {"accuracy", ratio(a.true_positive + a.true_negative, a.compared())},
+          {"flagged_fraction", ratio(a.true_positive + a.false_positive, a.compared())},
+          {"reference_fraction", ratio(a.true_positive + a.false_negative, a.compared())},
+          {"before_reference", a.before_reference},
+          {"after_reference", a.after_reference},
+          {"definition", "each flag against the reference's latest sample at or before its stamp; 1 is positive"}};
+    }
+    summary["streams"][st.name] = js;
+  }
   summary["measurements"] = rep.measurements;
   summary["data_span_s"] = {ToSeconds(rep.first_stamp), ToSeconds(rep.last_stamp)};
   json solves = json::array();

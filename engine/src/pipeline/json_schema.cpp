@@ -135,7 +135,10 @@ json Root(const PluginRegistry& registry, bool strict) {
         {"streams", {{"type", "object"},
                      {"additionalProperties",
                       PluginSectionSchema(registry, PluginRole::kStreamProcessor, "plugin",
-                                          json{{"input", {{"type", "string"}, {"description", "the topic the stream reads"}}}},
+                                          json{{"input", {{"type", "string"}, {"description", "the topic the stream reads"}}},
+                                               {"reference", {{"type", "string"},
+                                                              {"description", "a flag topic the stream's flags are "
+                                                                              "compared with (precision, recall)"}}}},
                                           strict)}}},
         {"frames", {{"type", "object"}, {"additionalProperties", ParamsJsonSchema(FrameTree::EntrySchema(), strict)}}},
         {"bodies", {{"type", "object"}, {"additionalProperties", body}}},

@@ -484,7 +484,16 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
           sc.input_where = in->where;
           if (sc.input == sc.name) sink.Add(in->where, path + ".input", "a stream cannot read itself");
         }
-        if (ParsePluginSection(e.value, path, "plugin", PluginRole::kStreamProcessor, {"input"}, registry, sink, &sc))
+        if (const Node* ref = e.value.Find("reference"); ref && !ref->IsNull()) {
+          if (!ref->IsScalar() || ref->scalar.empty())
+            sink.Add(ref->where, path + ".reference", "expected the name of a flag topic to compare the stream with");
+          else {
+            sc.reference = ref->scalar;
+            sc.reference_where = ref->where;
+          }
+        }
+        if (ParsePluginSection(e.value, path, "plugin", PluginRole::kStreamProcessor, {"input", "reference"}, registry,
+                               sink, &sc))
           p.streams.push_back(std::move(sc));
       }
     }

@@ -71,6 +71,10 @@ struct StreamConfig : PluginSection {
   std::string name;   ///< the output topic
   std::string input;  ///< a source topic or an earlier stream
   SourceLocation input_where;
+  /// A flag topic the stream's flags are compared with (summary.json: precision,
+  /// recall); "" none.
+  std::string reference;
+  SourceLocation reference_where;
 };
 
 struct Pipeline {

@@ -1,0 +1,225 @@
+// UWB ranges from four fixed anchors are the only position information of a
+// figure-of-eight flight.
+// - Robust losses against an outlier stream: 10 % of the ranges are 2 m too
+//   long (non-line-of-sight). Without a robust loss the estimate is pulled
+//   away; with a heavy-tailed or redescending loss (Cauchy, Tukey) it stays
+//   within 20 % of the outlier-free result.
+// - One file, several anchors (issue 10): the same ranges in one CSV with an
+//   anchor id column give the same trajectory read as one topic with an
+//   anchors table (one factor instance, one sigma), as four topics selected by
+//   id from that file, and as four files.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <Eigen/Core>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "kestrel/time.hpp"
+#include "test_support.hpp"
+
+namespace kestrel {
+namespace {
+
+struct Pose {
+  double t;
+  Eigen::Vector3d p;
+};
+
+std::vector<Pose> ReadTruth(const std::string& path) {
+  std::istringstream in(test::ReadText(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<Pose> out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    std::vector<double> v;
+    while (std::getline(ls, c, ',')) v.push_back(std::stod(c));
+    out.push_back({v[0], Eigen::Vector3d(v[1], v[2], v[3])});
+  }
+  return out;
+}
+
+Eigen::Vector3d At(const std::vector<Pose>& truth, double t) {
+  std::size_t i = 0;
+  while (i + 2 < truth.size() && truth[i + 1].t <= t) ++i;
+  const double a = (t - truth[i].t) / (truth[i + 1].t - truth[i].t);
+  return (1 - a) * truth[i].p + a * truth[i + 1].p;
+}
+
+class RobustLoss : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir();
+    auto sim = test::RunCommand(std::string(KESTREL_SIM_BIN) + " --seed 4 --duration 40 -o " + dir_->File("data"));
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    const auto truth = ReadTruth(dir_->File("data/truth.csv"));
+    const Eigen::Vector3d anchors[] = {{-15, -10, 0}, {15, -10, 0.5}, {15, 10, 3}, {-15, 10, 6}};
+    std::mt19937 rng(99);
+    std::normal_distribution<double> noise(0.0, 0.1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const char* set : {"clean", "outliers"}) {
+      std::map<std::string, std::string> rows;  // stamp text -> the rows of the combined file
+      for (int k = 0; k < 4; ++k) {
+        std::string csv = "t,range\n";
+        for (double t = truth.front().t + 0.025; t < truth.back().t; t += 0.05) {  // 20 Hz, between states
+          double z = (At(truth, t) - anchors[k]).norm() + noise(rng);
+          const bool outlier = u(rng) < 0.1;
+          if (std::string(set) == "outliers" && outlier) z += 2.0;
+          const std::string stamp = FormatSeconds(FromSeconds(t));
+          csv += stamp + "," + std::to_string(z) + "\n";
+          // The combined file: every stamp has the four anchors' rows, in an order that changes.
+          std::string row = stamp + ",A" + std::to_string(k) + "," + std::to_string(z) + "\n";
+          rows[stamp] = (rows[stamp].size() / 2 % 2) ? row + rows[stamp] : rows[stamp] + row;
+        }
+        test::WriteText(dir_->File(std::string(set) + "/a" + std::to_string(k) + ".csv"), csv);
+      }
+      std::string all = "t,anchor,range\n";
+      for (const auto& [stamp, r] : rows) all += r;  // map order = time order (equal-width stamps)
+      test::WriteText(dir_->File(std::string(set) + "/uwb.csv"), all);
+      for (const char* f : {"imu.csv", "truth.csv"})
+        test::WriteText(dir_->File(std::string(set) + "/" + f), test::ReadText(dir_->File(std::string("data/") + f)));
+    }
+    std::string yaml = "extends: " + std::string(KESTREL_SOURCE_DIR) + "/examples/figure8/pipeline.yaml\n"
+                       "name: anchors\n"
+                       "data:\n  topics:\n    /uav/position: ~\n";
+    for (int k = 0; k < 4; ++k)
+      yaml += "    /uwb/a" + std::to_string(k) + ": {file: a" + std::to_string(k) + ".csv, type: range}\n";
+    yaml += "estimator: {covariance: false}\nfactors:\n  position: ~\n";
+    for (int k = 0; k < 4; ++k) {
+      const auto& a = anchors[k];
+      yaml += "  uwb" + std::to_string(k) + ": {plugin: uwb_range, body: uav, topic: /uwb/a" + std::to_string(k) +
+              ", sigma: 0.1, anchor: [" + std::to_string(a.x()) + ", " + std::to_string(a.y()) + ", " +
+              std::to_string(a.z()) + "]}\n";
+    }
+    test::WriteText(dir_->File("anchors.yaml"), yaml);
+    // Four topics from the one file, selected by id; the same four instances.
+    std::string by_id = yaml;
+    for (int k = 0; k < 4; ++k) {
+      const std::string a = "a" + std::to_string(k);
+      const std::string from = "{file: " + a + ".csv, type: range}";
+      by_id.replace(by_id.find(from), from.size(),
+                    "{file: uwb.csv, type: range, id_column: anchor, ids: [A" + std::to_string(k) + "]}");
+    }
+    test::WriteText(dir_->File("anchors_by_id.yaml"), by_id);
+    // One topic, one instance, an anchors table.
+    std::string table = "extends: " + std::string(KESTREL_SOURCE_DIR) + "/examples/figure8/pipeline.yaml\n"
+                        "name: anchors_table\n"
+                        "data:\n  topics:\n    /uav/position: ~\n"
+                        "    /uwb: {file: uwb.csv, type: range, id_column: anchor}\n"
+                        "estimator: {covariance: false}\nfactors:\n  position: ~\n"
+                        "  uwb: {plugin: uwb_range, body: uav, topic: /uwb, sigma: 0.1, anchors: {";
+    for (int k = 0; k < 4; ++k) {
+      const auto& a = anchors[k];
+      table += std::string(k ? ", " : "") + "A" + std::to_string(k) + ": {position: [" + std::to_string(a.x()) + ", " +
+               std::to_string(a.y()) + ", " + std::to_string(a.z()) + "]}";
+    }
+    table += "}}\n";
+    test::WriteText(dir_->File("anchors_table.yaml"), table);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  /// Positions of a run's trajectory_uav.tum, by stamp text.
+  static std::map<std::string, Eigen::Vector3d> Track(const std::string& out) {
+    std::istringstream in(test::ReadText(out + "/trajectory_uav.tum"));
+    std::map<std::string, Eigen::Vector3d> track;
+    std::string t;
+    double x, y, z, q[4];
+    while (in >> t >> x >> y >> z >> q[0] >> q[1] >> q[2] >> q[3]) track[t] = Eigen::Vector3d(x, y, z);
+    return track;
+  }
+
+  static double Rms(const std::string& name, const std::string& data, const std::string& loss,
+                    const std::string& pipeline = "anchors.yaml") {
+    std::string overrides;
+    if (!loss.empty())
+      for (int k = 0; k < 4; ++k) overrides += " --set factors.uwb" + std::to_string(k) + ".robust=" + loss;
+    const std::string out = dir_->File("out_" + name);
+    auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_->File(pipeline) + " -q --set data.dir=" +
+                              dir_->File(data) + overrides + " -o " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    auto s = nlohmann::json::parse(test::ReadText(out + "/summary.json"));
+    return s["bodies"]["uav"]["metrics"]["position_m"]["3d"]["rms"];
+  }
+  static test::TempDir* dir_;
+};
+test::TempDir* RobustLoss::dir_ = nullptr;
+
+TEST_F(RobustLoss, KeepsTenPercentNonLineOfSightOutliersHarmless) {
+  const double clean = Rms("clean", "clean", "");
+  const double plain = Rms("plain", "outliers", "");
+  const double huber = Rms("huber", "outliers", "'{loss: huber, scale: 2}'");
+  const double cauchy = Rms("cauchy", "outliers", "'{loss: cauchy, scale: 1}'");
+  const double tukey = Rms("tukey", "outliers", "'{loss: tukey, scale: 4}'");
+  RecordProperty("clean_rms_m", std::to_string(clean));
+  RecordProperty("plain_rms_m", std::to_string(plain));
+  RecordProperty("huber_rms_m", std::to_string(huber));
+  RecordProperty("cauchy_rms_m", std::to_string(cauchy));
+  RecordProperty("tukey_rms_m", std::to_string(tukey));
+  EXPECT_GT(plain, 1.2 * clean) << "clean " << clean << " plain " << plain;
+  // Huber bounds an outlier's influence but does not remove it: ten percent of
+  // one-sided 20-sigma errors still bias it (measured: ~2.8x clean), though
+  // far less than no loss at all (~26x). Redescending losses reject them.
+  EXPECT_LT(huber, 0.25 * plain) << "plain " << plain << " huber " << huber;
+  EXPECT_LT(cauchy, 1.2 * clean) << "clean " << clean << " cauchy " << cauchy;
+  EXPECT_LT(tukey, 1.2 * clean) << "clean " << clean << " tukey " << tukey;
+}
+
+TEST_F(RobustLoss, AnchorTableOnOneFileEqualsOneInstancePerAnchor) {
+  const double files = Rms("files", "clean", "");
+  const double by_id = Rms("by_id", "clean", "", "anchors_by_id.yaml");
+  const double table = Rms("table", "clean", "", "anchors_table.yaml");
+  RecordProperty("four_files_rms_m", std::to_string(files));
+  RecordProperty("anchor_table_rms_m", std::to_string(table));
+  EXPECT_LT(files, 0.5);  // the ranges do locate the flight
+  const auto a = Track(dir_->File("out_files")), b = Track(dir_->File("out_by_id")), c = Track(dir_->File("out_table"));
+  ASSERT_GT(a.size(), 100u);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  double db = 0, dc = 0;
+  for (const auto& [t, p] : a) {
+    ASSERT_TRUE(b.count(t) && c.count(t)) << t;
+    db = std::max(db, (b.at(t) - p).norm());
+    dc = std::max(dc, (c.at(t) - p).norm());
+  }
+  // The same residuals; only their order in the graph differs.
+  EXPECT_LT(db, 1e-6) << "four topics selected by id from one file";
+  EXPECT_LT(dc, 1e-6) << "one topic with an anchors table";
+  EXPECT_NEAR(table, files, 1e-6);
+  // One instance holds what the four held.
+  auto st = nlohmann::json::parse(test::ReadText(dir_->File("out_table/summary.json")));
+  auto sf = nlohmann::json::parse(test::ReadText(dir_->File("out_files/summary.json")));
+  int four = 0;
+  for (int k = 0; k < 4; ++k) four += sf["factors"]["uwb" + std::to_string(k)]["factors"].get<int>();
+  EXPECT_GT(four, 2000);
+  EXPECT_EQ(st["factors"]["uwb"]["factors"].get<int>(), four);
+  EXPECT_EQ(st["factors"]["uwb"]["measurements"].get<int>(), four);
+}
+
+TEST_F(RobustLoss, AnchorIdsThatDoNotMatchAreErrorsNamingTheLine) {
+  const std::string run = std::string(KESTREL_BIN) + " run " + dir_->File("anchors_table.yaml") +
+                          " -q --set data.dir=" + dir_->File("clean");
+  // An id the table does not have: the run stops at its row.
+  auto r = test::RunCommand(run + " --set factors.uwb.anchors.A2=~ -o " + dir_->File("out_missing"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("uwb.csv:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("anchor id A2 is not in the anchors table (A0, A1, A3)"), std::string::npos) << r.output;
+  // No id column: the table cannot know the anchor (one anchor's file, which has none).
+  r = test::RunCommand(run + " --set data.topics./uwb.id_column=~ --set data.topics./uwb.file=a0.csv -o " +
+                       dir_->File("out_noid"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("the range has no anchor id"), std::string::npos) << r.output;
+  // A selected id that never occurs names the ids there are.
+  r = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_->File("anchors_by_id.yaml") + " -q --set data.dir=" +
+                       dir_->File("clean") + " --set 'data.topics./uwb/a3.ids=[B3]' -o " + dir_->File("out_noids"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("uwb.csv:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no rows of the id(s) this topic keeps (ids: [B3]) in column anchor; the ids in the file: A"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace kestrel
