@@ -1,9 +1,10 @@
 # A foot-mounted IMU walking in a Vicon room (../shared/data/pyshoe-vicon-zupt, PyShoe's VICON
 # set), read as it is from its .mat file: 200 Hz IMU, the Vicon foot positions as truth (position
 # only, compared after an SE(3) alignment: the IMU's frame in the room is not given), and
-# zero-velocity updates from the Vicon stance labels (zv_vicon_opt) through the hover factor.
+# zero-velocity updates from Kestrel's SHOE detector (a stream) through the hover factor.
 #   kestrel run configs/datasets/pyshoe_vicon_zupt.yaml
-#   ... --set factors.zupt.topic=shoe    # Kestrel's own SHOE detector instead of the labels
+#   ... --set factors.zupt.topic=/zv_vicon    # the Vicon stance labels instead
+#   ... --set streams.shoe.reference=/zv_shoe # the detector against PyShoe's own output
 # Results: docs/datasets.md.
 kestrel: 1
 name: pyshoe_vicon_zupt
@@ -36,8 +37,9 @@ bodies:
     truth: /vicon
     truth_alignment: se3
     initial: {from: sensors, still_s: 0.5}
-    prior: {attitude_deg: [2, 2, 0.01], position: 0.001, velocity: 0.01, accel_bias: 0.2, gyro_bias: 0.01}
+    # A calibrated MEMS IMU (a MicroStrain, says PyShoe's script): biases within 0.01 m/s^2, 0.001 rad/s.
+    prior: {attitude_deg: [2, 2, 0.01], position: 0.001, velocity: 0.01, accel_bias: 0.01, gyro_bias: 0.001}
 factors:
-  zupt: {plugin: hover, body: foot, topic: /zv_vicon, sigma: 0.01}
+  zupt: {plugin: hover, body: foot, topic: shoe, sigma: 0.01}   # PyShoe's ZUPT sigma
 estimator: {type: batch}
 outputs: {trajectory: [tum, csv]}

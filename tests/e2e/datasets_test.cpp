@@ -173,6 +173,24 @@ TEST(AnsflQuadrotor, TheBatchSmoothsThroughAnEightSecondRtkOutage) {
   EXPECT_EQ(s["streams"]["rtk_1hz"]["emitted"], 15);
 }
 
+// Plain dead reckoning through the same outage: only the fixes before it (a time_window
+// instead of the outage), so the IMU alone carries the state for 8 s. Measured 5.89 m RMS
+// in the outage on path_2 (80 times the smoothed 0.074 m); bounds 2-12 m.
+TEST(AnsflQuadrotor, DeadReckoningThroughTheOutageDrifts) {
+  const std::string path = DataDir() + "/ansfl-quadrotor-mimu-rtk/StraightLine/path_2";
+  if (!std::filesystem::exists(path + "/IMU_1.csv")) GTEST_SKIP() << "no data: " << path << " (set KESTREL_DATA_DIR)";
+  test::TempDir dir;
+  const auto r = test::RunCommand(Kestrel() + " run " + KESTREL_SOURCE_DIR + "/configs/datasets/ansfl_quadrotor.yaml" +
+                                  " --set data.dir=" + path + " --set streams.rtk_gap.plugin=time_window" +
+                                  " --set streams.rtk_gap.from_s=0 --set streams.rtk_gap.to_s=3.5 -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto [in_outage, over_path] = RtkRms(dir.File("out/states_drone.csv"), path + "/GT.csv", 3.5, 11.5);
+  EXPECT_GT(in_outage, 2.0);
+  EXPECT_LT(in_outage, 12.0);
+  auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  EXPECT_EQ(s["streams"]["rtk_gap"]["emitted"], 4);  // the fixes at 0, 1, 2 and 3 s
+}
+
 // The Horizontal path's IMU clock: with the full-rate RTK as priors, the fit is good only with the
 // IMU's stamps moved 0.76 s earlier (measured: RTK chi2/dof 0.49 at -0.76 s, 24 at 0, 7.6 at +0.3).
 TEST(AnsflQuadrotor, TheHorizontalPathsClockOffset) {
@@ -190,6 +208,35 @@ TEST(AnsflQuadrotor, TheHorizontalPathsClockOffset) {
   };
   EXPECT_LT(chi2("-0.76"), 1.0);
   EXPECT_GT(chi2("0"), 10.0);
+}
+
+// docs/datasets.md section 2: the foot-mounted IMU, zero-velocity updates from Kestrel's SHOE.
+// The detector, run as PyShoe runs it, reproduces PyShoe's stored output (zv_shoe_opt) sample for
+// sample; against the Vicon stance labels its precision is 0.996 and recall 0.448 (it flags 27 %
+// of the samples, the labels 61 %). Measured 3D RMS after the SE(3) alignment: 0.119 m (PyShoe's
+// own metric 0.038 m beside its 0.032 m); the bound is 0.16 m.
+TEST(PyshoeViconZupt, KestrelsShoeReproducesPyShoesAndLocatesTheFoot) {
+  const std::string file = DataDir() + "/pyshoe-vicon-zupt/data/vicon/processed/2017-11-22-11-22-03.mat";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no data: " << file << " (set KESTREL_DATA_DIR)";
+  test::TempDir dir;
+  const auto r = test::RunCommand(
+      Kestrel() + " run " + KESTREL_SOURCE_DIR + "/configs/datasets/pyshoe_vicon_zupt.yaml -q --set data.file=" + file +
+      " --set streams.pyshoe.plugin=stationary_detector --set streams.pyshoe.input=/imu"
+      " --set streams.pyshoe.windowing=blocks --set streams.pyshoe.sigma_accel=0.00098"
+      " --set streams.pyshoe.sigma_gyro=8.7266463e-5 --set streams.pyshoe.gravity=9.8029"
+      " --set streams.pyshoe.threshold=2.75e+6 --set streams.pyshoe.reference=/zv_shoe -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  const auto& exact = s["streams"]["pyshoe"]["reference"];
+  EXPECT_EQ(exact["compared"], 6490);
+  EXPECT_EQ(exact["false_positive"], 0);
+  EXPECT_EQ(exact["false_negative"], 0);
+  const auto& labels = s["streams"]["shoe"]["reference"];
+  EXPECT_EQ(labels["topic"], "/zv_vicon");
+  EXPECT_NEAR(labels["precision"].get<double>(), 0.996, 0.001);
+  EXPECT_NEAR(labels["recall"].get<double>(), 0.448, 0.001);
+  EXPECT_EQ(s["bodies"]["foot"]["metrics"]["alignment"], "se3");
+  EXPECT_LT(s["bodies"]["foot"]["metrics"]["position_m"]["3d"]["rms"].get<double>(), 0.16);
 }
 
 }  // namespace
