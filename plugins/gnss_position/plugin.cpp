@@ -27,10 +27,7 @@ class GnssPosition final : public kestrel::FactorPlugin {
         from_message_(s.params.String("sigma_from") == "message"),
         min_status_(StatusRank(s.params.String("min_status"))) {
     if (s.body_ids.size() != 1) s.params.Fail("frame", "gnss_position acts on one body (body: <name>)");
-    if (!from_message_ && !s.params.Has("sigma"))
-      s.params.Fail("sigma", "give sigma (m), or sigma_from: message to use each fix's covariance");
-    if (from_message_ && s.params.Has("sigma")) s.params.Fail("sigma", "give sigma or sigma_from: message, not both");
-    if (!from_message_) sigma_ = s.params.Vector3("sigma");
+    if (auto sigma = kestrel::ConfiguredSigma(s.params, "sigma", "m", 1.0, "fix")) sigma_ = *sigma;
     if (s.params.Has("origin")) {
       const Eigen::Vector3d o = s.params.Vector3("origin");
       if (!(std::abs(o.x()) <= 90 && std::abs(o.y()) <= 180))

@@ -20,12 +20,8 @@ class OrientationPrior final : public kestrel::FactorPlugin {
         pose_(s.topic_type == "pose"),
         frame_(s.sensor_frame.value_or(kestrel::SensorFrame{})) {
     if (s.body_ids.size() != 1) s.params.Fail("mode", "orientation_prior acts on one body (body: <name>)");
-    if (!from_message_ && !s.params.Has("sigma_deg"))
-      s.params.Fail("sigma_deg", "give sigma_deg, or sigma_from: message to use each message's covariance");
-    if (from_message_ && s.params.Has("sigma_deg"))
-      s.params.Fail("sigma_deg", "give sigma_deg or sigma_from: message, not both");
-    if (!from_message_) {
-      const Eigen::Vector3d sigma = s.params.Vector3("sigma_deg") * kDegToRad;
+    if (auto configured = kestrel::ConfiguredSigma(s.params, "sigma_deg", "", kDegToRad)) {
+      const Eigen::Vector3d& sigma = *configured;
       if (roll_pitch_ && !(sigma.x() == sigma.y() && sigma.y() == sigma.z()))
         s.params.Fail("sigma_deg", "mode roll_pitch takes one tilt sigma (the same for every axis)");
       W_ = roll_pitch_ ? Eigen::MatrixXd(Eigen::Matrix2d::Identity() / sigma.x())
@@ -49,7 +45,7 @@ class OrientationPrior final : public kestrel::FactorPlugin {
     Eigen::MatrixXd W = W_;
     if (from_message_) {
       if (!m.covariance) {
-        ctx.Skip(m, "no covariance in the message (sigma_from: message)");
+        ctx.Skip(m, kestrel::kNoMessageCovariance);
         return;
       }
       const Eigen::MatrixXd& C = *m.covariance;

@@ -15,10 +15,7 @@ class PositionPrior final : public kestrel::FactorPlugin {
         from_message_(s.params.String("sigma_from") == "message") {
     if (bodies_.size() == 1 && in_b_frame_)
       s.params.Fail("frame", "frame: body_b needs between: [a, b]; with body: the measurement is in the world frame");
-    if (!from_message_ && !s.params.Has("sigma"))
-      s.params.Fail("sigma", "give sigma (m), or sigma_from: message to use each message's covariance");
-    if (from_message_ && s.params.Has("sigma")) s.params.Fail("sigma", "give sigma or sigma_from: message, not both");
-    if (!from_message_) sigma_ = s.params.Vector3("sigma");
+    if (auto sigma = kestrel::ConfiguredSigma(s.params, "sigma", "m")) sigma_ = *sigma;
     if (s.sensor_frame) {
       if (s.sensor_frame->body != 0)
         s.params.Fail("lever_arm", "sensor_frame '" + s.sensor_frame->name + "' is fixed in body '" +
@@ -38,7 +35,7 @@ class PositionPrior final : public kestrel::FactorPlugin {
                  : std::make_unique<PositionResidual>(z, lever_arm_, sigma_);
     if (from_message_) {
       if (!m.covariance) {
-        ctx.Skip(m, "no covariance in the message (sigma_from: message)");
+        ctx.Skip(m, kestrel::kNoMessageCovariance);
         return;
       }
       const Eigen::MatrixXd& C = *m.covariance;

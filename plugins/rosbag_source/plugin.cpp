@@ -64,6 +64,12 @@ seven values.
 always use the receive time. ROS time (`sec`, `nsec`) becomes integer nanoseconds exactly. A
 header stamp of 0 (not set by the publisher) is an error. Within a topic, stamps must increase.
 
+**Duplicates.** A message whose stamp equals the previous one's of its stream is an error,
+unless the stream says `duplicates: drop_exact` (an exact copy is dropped; the same stamp with
+other values stays an error) or `duplicates: keep_last` (the later message replaces the
+earlier, which must still be within `reorder_window_s` of the newest stamp). What is dropped
+is counted per stream under `data_dropped` in summary.json.
+
 **Clocks.** `time_offset_s` (per stream) is added to every stamp, after `stamp:` chose header or
 receive time: a fixed offset between a sensor's clock and the others (estimating it is
 separate work).
@@ -99,6 +105,11 @@ read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
       .Optional();
   topic.Enum("stamp", {"header", "receive"}, "this topic's stamp (default: the source's `stamp`)").Optional();
   topic.String("frame_id", "if set, every message's frame id must be this").Optional();
+  topic.Enum("duplicates", {"error", "drop_exact", "keep_last"},
+             "a message with the previous one's stamp (of this stream): an error; dropped if it is an exact copy "
+             "(other values stay an error); or it replaces the earlier one (within reorder_window_s). Dropped messages "
+             "are counted in summary.json (data_dropped)")
+      .Default("error");
   topic.Double("time_offset_s", "s", "added to every stamp of this stream (a sensor clock's fixed offset; a shift "
                "larger than reorder_window_s needs a larger window)").Default(0.0).Min(-3600).Max(3600);
   topic.String("ros_topic", "the bag topic to read (default: the key); several keys may read one bag topic, e.g. an "

@@ -88,6 +88,19 @@ void ProbeBag(const std::string& path) {
 
 std::string StripSlash(const std::string& s) { return !s.empty() && s[0] == '/' ? s.substr(1) : s; }
 
+/// The frame of a topic's first message ("" when it has none or cannot be decoded:
+/// the run then names the message), so that the engine can check it at set-up.
+std::string FirstFrameId(rosbag::Bag& bag, const std::string& topic, const Conversion& conv) {
+  try {
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    auto it = view.begin();
+    if (it == view.end() || it->getDataType() != conv.ros_type) return "";
+    return StripSlash(conv.decode(*it).frame_id);
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
 // Equal stamps are delivered in topic name order (as the csv source does: the engine's result
 // may depend on the order of equal stamps, and a bag's order of equal receive times is not
 // defined), then in bag order.
@@ -95,6 +108,9 @@ struct Pending {
   Measurement m;
   int rank = 0;           ///< the topic's position in name order
   std::uint64_t seq = 0;  ///< bag order
+  // Its topic's "last queued message delivered" flag and last queued seq (for keep_last).
+  bool* delivered = nullptr;
+  const std::uint64_t* topic_last_seq = nullptr;
 };
 struct Later {
   bool operator()(const Pending& a, const Pending& b) const {
@@ -117,6 +133,12 @@ struct RosbagSource::Impl {
     std::string frame_id;  ///< expected header.frame_id ("" = not checked)
     long index = -1;       ///< index of the last message read, 0-based within the topic
     std::optional<Time> last;
+    /// A message with the previous one's stamp: "error", "drop_exact" or "keep_last".
+    std::string duplicates = "error";
+    Eigen::VectorXd last_values;  ///< of the last message queued
+    std::string last_label;
+    std::uint64_t last_seq = 0;
+    bool last_delivered = false;  ///< the last queued message has left the queue
   };
 
   std::string path;
@@ -132,6 +154,8 @@ struct RosbagSource::Impl {
   std::string last_released_topic;
   std::uint64_t seq = 0;
   long read = 0;  ///< messages read from the bag (all topics)
+  std::set<std::uint64_t> superseded;  ///< queued messages a later duplicate replaced (keep_last)
+  std::map<std::string, std::map<std::string, long>> dropped;  ///< stream -> reason -> count
 
   [[noreturn]] void Fail(const Topic& t, const std::string& what) const {
     const std::string topic = t.bag_topic == t.name ? "'" + t.name + "'" : "'" + t.bag_topic + "' (stream '" + t.name + "')";
@@ -208,17 +232,39 @@ struct RosbagSource::Impl {
                               ? "child_frame_id"
                               : "header.frame_id") +
                   " is '" + d.frame_id + "', expected '" + t.frame_id + "' (frame_id:)");
-    if (t.last && m.stamp <= *t.last)
+    if (t.last && m.stamp == *t.last && t.duplicates != "error") {
+      const bool exact = m.values == t.last_values && m.label == t.last_label;
+      if (t.duplicates == "drop_exact" && exact) {
+        ++dropped[t.name]["exact duplicate message (duplicates: drop_exact)"];
+        return;
+      }
+      if (t.duplicates == "keep_last") {
+        if (t.last_delivered)
+          Fail(t, "stamp " + FormatSeconds(m.stamp) + " repeats the previous message's, which was delivered already "
+                  "(duplicates: keep_last keeps a message within reorder_window_s of the newest stamp; increase it)");
+        superseded.insert(t.last_seq);
+        ++dropped[t.name]["duplicated stamp, an earlier message replaced (duplicates: keep_last)"];
+      }
+    }
+    if (t.last && (m.stamp < *t.last || (m.stamp == *t.last && t.duplicates != "keep_last")))
       Fail(t, "stamp " + FormatSeconds(m.stamp) + " is not after the previous message's of this topic (" +
-                  FormatSeconds(*t.last) + " s): stamps of a topic must increase");
+                  FormatSeconds(*t.last) + " s): stamps of a topic must increase" +
+                  (m.stamp != *t.last ? std::string()
+                   : m.values == t.last_values && m.label == t.last_label
+                       ? " (an exact duplicate: duplicates: drop_exact drops such messages, keep_last keeps the last)"
+                       : " (the same stamp with other values: duplicates: keep_last keeps the last message)"));
     t.last = m.stamp;
+    t.last_values = m.values;
+    t.last_label = m.label;
+    t.last_seq = seq;
+    t.last_delivered = false;
     if (last_released && m.stamp < *last_released)
       Fail(t, "stamp " + FormatSeconds(m.stamp) + " s arrives after a measurement of " + last_released_topic +
                   " at " + FormatSeconds(*last_released) + " s was delivered: it is more than reorder_window_s = " +
                   FormatSeconds(window) + " s behind the newest stamp read (" + FormatSeconds(*newest) +
                   " s); increase reorder_window_s");
     if (!newest || m.stamp > *newest) newest = m.stamp;
-    heap.push({std::move(m), t.rank, seq++});
+    heap.push({std::move(m), t.rank, seq++, &t.last_delivered, &t.last_seq});
   }
 };
 
@@ -328,14 +374,17 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
     t.conv = conv;
     t.use_header = conv->has_header && (tp->Has("stamp") ? tp->String("stamp") == "header" : header_default);
     t.offset = FromSeconds(tp->Double("time_offset_s"));
+    t.duplicates = tp->String("duplicates");
     if (tp->Has("frame_id")) {
       if (!conv->has_header)
         sink.Add(tp->Where("frame_id"), tp->KeyPath("frame_id"), ros_type + " has no header (no frame_id to check)");
       t.frame_id = tp->String("frame_id");
     }
     if (I.topics[name].empty()) selected.push_back(name);
+    TopicInfo info{stream, ktype, I.path, ""};
+    if (conv->sensor_frame) info.frame_id = FirstFrameId(I.bag, name, *conv);
     I.topics[name].push_back(t);
-    topics_.push_back({stream, ktype, I.path});
+    topics_.push_back(std::move(info));
   }
   sink.ThrowIfAny();
   try {
@@ -347,6 +396,8 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
 
 RosbagSource::~RosbagSource() = default;
 
+std::map<std::string, std::map<std::string, long>> RosbagSource::Dropped() const { return impl_->dropped; }
+
 std::optional<Measurement> RosbagSource::Next() {
   Impl& I = *impl_;
   while (true) {
@@ -354,7 +405,13 @@ std::optional<Measurement> RosbagSource::Next() {
     // newest - stamp, not stamp < newest - window: stamps are >= 0 (ROS time) and newest is the
     // largest stamp read, so the difference is in [0, newest] and cannot overflow.
     if (!I.heap.empty() && (I.exhausted || *I.newest - I.heap.top().m.stamp > I.window)) {
-      Measurement m = std::move(const_cast<Pending&>(I.heap.top()).m);
+      Pending& top = const_cast<Pending&>(I.heap.top());
+      if (I.superseded.erase(top.seq)) {  // replaced by a later message of the same stamp
+        I.heap.pop();
+        continue;
+      }
+      Measurement m = std::move(top.m);
+      if (*top.topic_last_seq == top.seq) *top.delivered = true;
       I.heap.pop();
       I.last_released = m.stamp;
       I.last_released_topic = m.topic;

@@ -9,6 +9,7 @@
 // the message index (0-based within its topic).
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@ class RosbagSource final : public DataSource {
   ~RosbagSource() override;
   std::vector<TopicInfo> Topics() const override { return topics_; }
   std::optional<Measurement> Next() override;
+  std::map<std::string, std::map<std::string, long>> Dropped() const override;
 
  private:
   struct Impl;

@@ -15,11 +15,7 @@ class Velocity final : public kestrel::FactorPlugin {
         from_message_(s.params.String("sigma_from") == "message"),
         frame_(s.sensor_frame.value_or(kestrel::SensorFrame{})) {
     if (s.body_ids.size() != 1) s.params.Fail("frame", "velocity acts on one body (body: <name>)");
-    if (!from_message_ && !s.params.Has("sigma"))
-      s.params.Fail("sigma", "give sigma (m/s), or sigma_from: message to use each message's covariance");
-    if (from_message_ && s.params.Has("sigma"))
-      s.params.Fail("sigma", "give sigma or sigma_from: message, not both");
-    if (!from_message_) W_ = kestrel::SqrtInformationFromSigma(s.params.Vector3("sigma"));
+    if (auto sigma = kestrel::ConfiguredSigma(s.params, "sigma", "m/s")) W_ = kestrel::SqrtInformationFromSigma(*sigma);
     if (!body_frame_ && frame_.HasRotation())
       s.params.Fail("frame", "frame: world takes world-frame velocities; sensor_frame '" + frame_.name +
                                  "' has a rotation, which applies to body-frame ones (frame: body)");
@@ -29,7 +25,7 @@ class Velocity final : public kestrel::FactorPlugin {
     Eigen::Matrix3d W = W_;
     if (from_message_) {
       if (!m.covariance) {
-        ctx.Skip(m, "no covariance in the message (sigma_from: message)");
+        ctx.Skip(m, kestrel::kNoMessageCovariance);
         return;
       }
       W = kestrel::SqrtInformation(*m.covariance, 3, m.origin);

@@ -71,9 +71,17 @@ TEST(RobotLocalizationTest1Frames, AMissingTransformIsNamed) {
                           " --set data.file=" + bag + " -o " + dir.File("out");
   auto r = test::RunCommand(run + " --set bodies.husky.motion.sensor_frame=null");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.output.find("test1.bag:/imu/data#0: the message's frame is 'imu_link', not the body frame base_link"),
+  // Found at set-up from the topic's first message, at the key, before anything runs.
+  EXPECT_NE(r.output.find("robot_localization_test1.yaml:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bodies.husky.motion.topic: topic '/imu/data': its first message's frame is 'imu_link', "
+                          "not the body frame base_link"),
             std::string::npos) << r.output;
   EXPECT_NE(r.output.find("add sensor_frame: imu_link to bodies.husky.motion"), std::string::npos) << r.output;
+  const auto v = test::RunCommand(Kestrel() + " validate " + KESTREL_SOURCE_DIR +
+                                  "/configs/datasets/robot_localization_test1.yaml --set data.file=" + bag +
+                                  " --set bodies.husky.motion.sensor_frame=null");
+  EXPECT_NE(v.exit_code, 0);
+  EXPECT_NE(v.output.find("its first message's frame is 'imu_link'"), std::string::npos) << v.output;
   r = test::RunCommand(run + " --set bodies.husky.motion.sensor_frame=null --set factors.imu_attitude.sensor_frame=null --set frames=null");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("the transform base_link <- imu_link is missing: declare frames.imu_link"), std::string::npos)

@@ -455,6 +455,42 @@ TEST_F(RosbagSourceTest, BadBagsAreDataErrorsNotCrashes) {
   }
 }
 
+// Issue 10: the duplicate policy of the csv source, per stream of a bag.
+TEST_F(RosbagSourceTest, DuplicatePoliciesDropOrReplaceAndCount) {
+  rosbag::Bag bag;
+  bag.open(dir_.File("dup.bag"), rosbag::bagmode::Write);
+  // Header stamps 1, 1 (an exact copy), 2, 2 (other values), 3.
+  const double xs[] = {1, 1, 2, 5, 3};
+  const std::uint32_t ts[] = {1, 1, 2, 2, 3};
+  for (int i = 0; i < 5; ++i) {
+    geometry_msgs::PointStamped p;
+    p.header.stamp = RT(kSec + ts[i], 0);
+    p.point.x = xs[i];
+    bag.write("/p", RT(kSec + ts[i], static_cast<std::uint32_t>(i)), p);
+  }
+  bag.close();
+  const std::string f = dir_.File("dup.bag");
+  std::string e = ErrorOf("file: dup.bag\ntopics:\n  /p: {type: position}\n");
+  EXPECT_NE(e.find(f + ": topic '/p' message 1: stamp 1432235499.000000000 is not after the previous message's of this "
+                       "topic (1432235499.000000000 s): stamps of a topic must increase (an exact duplicate: "
+                       "duplicates: drop_exact drops such messages, keep_last keeps the last)"), std::string::npos) << e;
+  e = ErrorOf("file: dup.bag\ntopics:\n  /p: {type: position, duplicates: drop_exact}\n");
+  EXPECT_NE(e.find("message 3: stamp 1432235500.000000000 is not after the previous message's of this topic "
+                   "(1432235500.000000000 s): stamps of a topic must increase (the same stamp with other values: "
+                   "duplicates: keep_last keeps the last message)"), std::string::npos) << e;
+  auto s = Open("file: dup.bag\ntopics:\n  /p: {type: position, duplicates: keep_last}\n");
+  std::vector<double> got;
+  while (auto m = s->Next()) got.push_back(m->values[0]);
+  EXPECT_EQ(got, (std::vector<double>{1, 5, 3}));
+  EXPECT_EQ(s->Dropped().at("/p").at("duplicated stamp, an earlier message replaced (duplicates: keep_last)"), 2);
+  // A message is released only once a later stamp has been read, so even with no reorder
+  // window the earlier of two equal stamps is still queued when its duplicate comes.
+  auto z = Open("file: dup.bag\nreorder_window_s: 0\ntopics:\n  /p: {type: position, duplicates: keep_last}\n");
+  got.clear();
+  while (auto m = z->Next()) got.push_back(m->values[0]);
+  EXPECT_EQ(got, (std::vector<double>{1, 5, 3}));
+}
+
 TEST_F(RosbagSourceTest, NanInfAndUnsetStampsNameTheMessage) {
   rosbag::Bag bag;
   bag.open(dir_.File("bad.bag"), rosbag::bagmode::Write);
@@ -598,10 +634,11 @@ std::vector<std::vector<std::string>> ReadRows(const std::string& path) {
 TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
   auto sim = test::RunCommand(std::string(KESTREL_SIM_BIN) + " --seed 7 --duration 20 -o " + dir_.File("data"));
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  // The bag: header stamp = receive time = the CSV stamp.
-  {
+  // The bag: header stamp = receive time = the CSV stamp. The IMU messages' frame is 'imu',
+  // or from message `switch_at` on 'imu_other' (a frame change in the middle of a recording).
+  auto write_bag = [&](const std::string& path, std::size_t switch_at) {
     rosbag::Bag bag;
-    bag.open(dir_.File("figure8.bag"), rosbag::bagmode::Write);
+    bag.open(path, rosbag::bagmode::Write);
     auto imu = ReadCsvTopic(registry_, dir_, dir_.File("data/imu.csv"), "imu");
     auto pos = ReadCsvTopic(registry_, dir_, dir_.File("data/position.csv"), "position");
     auto truth = ReadCsvTopic(registry_, dir_, dir_.File("data/truth.csv"), "pose");
@@ -616,7 +653,7 @@ TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
     for (const auto& [t, topic, k] : order) {
       if (topic == 0) {
         sensor_msgs::Imu m;
-        m.header = Hdr(FromNs(t), "imu");
+        m.header = Hdr(FromNs(t), k >= switch_at ? "imu_other" : "imu");
         const auto& v = imu[k].values;
         m.linear_acceleration.x = v[0], m.linear_acceleration.y = v[1], m.linear_acceleration.z = v[2];
         m.angular_velocity.x = v[3], m.angular_velocity.y = v[4], m.angular_velocity.z = v[5];
@@ -639,7 +676,8 @@ TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
       }
     }
     bag.close();
-  }
+  };
+  write_bag(dir_.File("figure8.bag"), std::numeric_limits<std::size_t>::max());
   // The bag variant of the example pipeline: its data section replaced.
   const std::string example = std::string(KESTREL_SOURCE_DIR) + "/examples/figure8/pipeline.yaml";
   std::string yaml = test::ReadText(example);
@@ -659,6 +697,19 @@ TEST_F(RosbagSourceTest, Figure8RoundTripThroughTheEngineMatchesCsv) {
   auto bag_run = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_.File("pipeline_bag.yaml") +
                                   " --set bodies.uav.frame=imu -o " + dir_.File("out_bag"));
   ASSERT_EQ(bag_run.exit_code, 0) << bag_run.output;
+
+  // Without the body frame: found at set-up from the first message, at the key.
+  auto no_frame = test::RunCommand(std::string(KESTREL_BIN) + " validate " + dir_.File("pipeline_bag.yaml"));
+  EXPECT_NE(no_frame.exit_code, 0);
+  EXPECT_NE(no_frame.output.find("bodies.uav.motion.topic: topic '/uav/imu': its first message's frame is 'imu', not "
+                                 "the body frame uav"), std::string::npos) << no_frame.output;
+  // A frame that changes in the middle: the run stops at the message.
+  write_bag(dir_.File("switch.bag"), 500);
+  auto switched = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_.File("pipeline_bag.yaml") +
+                                   " --set data.file=" + dir_.File("switch.bag") + " --set bodies.uav.frame=imu -o " + dir_.File("out_sw"));
+  EXPECT_NE(switched.exit_code, 0);
+  EXPECT_NE(switched.output.find("switch.bag:/uav/imu#500: the message's frame is 'imu_other', not the body frame imu"),
+            std::string::npos) << switched.output;
 
   auto ta = ReadRows(dir_.File("out_csv/trajectory_uav.tum"));
   auto tb = ReadRows(dir_.File("out_bag/trajectory_uav.tum"));

@@ -15,6 +15,11 @@ struct TopicInfo {
   std::string name;    ///< "/uav/imu"
   std::string type;    ///< measurement type, e.g. "imu"
   std::string origin;  ///< where it is read from (a file), for messages
+  /// The frame of the topic's first message, when the source can tell at set-up
+  /// (a ROS message's header.frame_id, for sensor-frame types); "" otherwise.
+  /// The engine checks it against the consumer's sensor_frame before the run, as
+  /// it checks every measurement's frame_id during it.
+  std::string frame_id;
 };
 
 struct SourceSetup {

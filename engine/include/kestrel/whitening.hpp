@@ -5,9 +5,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "kestrel/error.hpp"
+#include "kestrel/params.hpp"
 
 namespace kestrel {
 
@@ -34,5 +36,26 @@ inline Eigen::MatrixXd SqrtInformation(const Eigen::MatrixXd& C, int n, const st
 inline Eigen::MatrixXd SqrtInformationFromSigma(const Eigen::VectorXd& sigma) {
   return sigma.cwiseInverse().asDiagonal();
 }
+
+/// The configured noise of a factor that offers `sigma_from: config | message`:
+/// exactly one of the `sigma_key` parameter and `sigma_from: message` must be
+/// given (else a ConfigError at the key). Returns the per-axis sigmas times
+/// `scale` (e.g. degrees to radians), or nullopt with `sigma_from: message`.
+/// `what` names the message in the error ("message", "fix"); `unit` is shown
+/// beside the key ("m", "m/s"; "" none).
+inline std::optional<Eigen::Vector3d> ConfiguredSigma(const Params& p, const std::string& sigma_key,
+                                                      const std::string& unit, double scale = 1.0,
+                                                      const std::string& what = "message") {
+  const bool from_message = p.String("sigma_from") == "message";
+  if (!from_message && !p.Has(sigma_key))
+    p.Fail(sigma_key, "give " + sigma_key + (unit.empty() ? "" : " (" + unit + ")") + ", or sigma_from: message to use each " +
+                          what + "'s covariance");
+  if (from_message && p.Has(sigma_key)) p.Fail(sigma_key, "give " + sigma_key + " or sigma_from: message, not both");
+  if (from_message) return std::nullopt;
+  return Eigen::Vector3d(p.Vector3(sigma_key) * scale);
+}
+
+/// The reason a factor with `sigma_from: message` skips a message without a covariance.
+inline constexpr char kNoMessageCovariance[] = "no covariance in the message (sigma_from: message)";
 
 }  // namespace kestrel

@@ -116,7 +116,7 @@ void Session::Prepare() {
       routes_[sc.reference].push_back({Consumer::kStreamReference, static_cast<int>(streams_.size())});
     }
     routes_[sc.input].push_back({Consumer::kStream, static_cast<int>(streams_.size())});
-    topics[sc.name] = TopicInfo{sc.name, sr.type, key};
+    topics[sc.name] = TopicInfo{sc.name, sr.type, key, in->second.frame_id};
     topic_names.push_back(sc.name);
     streams_.push_back(std::move(sr));
   }
@@ -152,6 +152,13 @@ void Session::Prepare() {
         sink.Add(bc.motion->topic_where, key + ".motion.topic",
                  "'" + t->name + "' is a derived stream; initial.from: sensors reads the start of a source topic "
                  "(give the motion model the source's IMU topic, or start from values)");
+      if (t && !t->frame_id.empty() && bc.motion->plugin->d().takes_sensor_frame) {
+        const SensorFrameConfig& sf = bc.motion->sensor_frame;
+        const std::string why = FrameIdMismatch(t->frame_id, sf, {bc.name}, key + ".motion");
+        if (!why.empty())
+          sink.Add(sf.name.empty() ? bc.motion->topic_where : sf.where, key + (sf.name.empty() ? ".motion.topic" : ".motion.sensor_frame"),
+                   "topic '" + t->name + "': its first message's " + why);
+      }
       if (t) {
         MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params,
                        bc.motion->sensor_frame.resolved};
@@ -211,6 +218,13 @@ void Session::Prepare() {
                  "topic '" + t->name + "' carries " + t->type + " measurements; plugin '" + d.name +
                      "' accepts " + Join(d.accepted_types));
         continue;
+      }
+      if (!t->frame_id.empty() && d.takes_sensor_frame) {
+        const SensorFrameConfig& sf = fc.sensor_frame;
+        const std::string why = FrameIdMismatch(t->frame_id, sf, fc.bodies, key);
+        if (!why.empty())
+          sink.Add(sf.name.empty() ? fc.topic_where : sf.where, key + (sf.name.empty() ? ".topic" : ".sensor_frame"),
+                   "topic '" + t->name + "': its first message's " + why);
       }
       fs.topic = t->name;
       fs.topic_type = t->type;

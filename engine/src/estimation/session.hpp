@@ -103,6 +103,10 @@ class Session final : public FactorContext, public EstimatorHost {
     std::optional<Time> truth_first;       ///< initial.from: truth: the truth's first stamp (PreRead)
     std::optional<Eigen::Quaterniond> attitude_start;  ///< initial.attitude_from (PreRead)
   };
+  /// Why `frame_id` is not the frame a consumer of its topic expects (its
+  /// sensor_frame, or else one of its bodies' frames), or "" when it is.
+  std::string FrameIdMismatch(const std::string& frame_id, const SensorFrameConfig& sf,
+                              const std::vector<std::string>& bodies, const std::string& consumer) const;
   /// Refuses a measurement whose frame_id is not the frame its consumer
   /// expects (the sensor_frame, or the body's frame when none is named).
   void CheckFrameId(const Measurement& m, const SensorFrameConfig& sf, const std::vector<std::string>& bodies,

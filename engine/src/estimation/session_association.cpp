@@ -160,28 +160,34 @@ std::optional<Eigen::Vector3d> Session::AngularRate(int body, Time t) const {
   return bodies_[body].motion->AngularRate(t, graph_.Get(states[static_cast<std::size_t>(idx)].ref));
 }
 
-void Session::CheckFrameId(const Measurement& m, const SensorFrameConfig& sf, const std::vector<std::string>& bodies,
-                           const std::string& consumer) const {
-  const std::string id = NormalizeFrameId(m.frame_id);
+std::string Session::FrameIdMismatch(const std::string& frame_id, const SensorFrameConfig& sf,
+                                     const std::vector<std::string>& bodies, const std::string& consumer) const {
+  const std::string id = NormalizeFrameId(frame_id);
   if (!sf.name.empty()) {
-    if (id == sf.name) return;
-    throw DataError(m.origin + ": the message's frame is '" + id + "', but " + consumer + ".sensor_frame says '" +
-                    sf.name + "': name the frame the topic is in (and declare frames." + id + " if it is not)");
+    if (id == sf.name) return "";
+    return "frame is '" + id + "', but " + consumer + ".sensor_frame says '" + sf.name +
+           "': name the frame the topic is in (and declare frames." + id + " if it is not)";
   }
   std::string expected;
   for (const auto& b : bodies) {
     const std::string& f = pipeline_.bodies[static_cast<std::size_t>(pipeline_.BodyIndex(b))].frame;
-    if (id == f) return;
+    if (id == f) return "";
     expected += (expected.empty() ? "" : " or ") + f;
   }
   const bool declared = pipeline_.frames.frames().count(id) > 0;
-  throw DataError(m.origin + ": the message's frame is '" + id + "', not the body frame " + expected + " that " +
-                  consumer + " assumes without a sensor_frame: " +
-                  (declared ? "add sensor_frame: " + id + " to " + consumer
-                            : "the transform " + expected + " <- " + id + " is missing: declare frames." + id +
-                                  ": {parent: " + expected + ", rotation_rpy_deg: [...], translation: [...]} and add "
-                                  "sensor_frame: " + id + " to " + consumer +
-                                  " (or bodies.<name>.frame: " + id + " if the body frame is that sensor's)"));
+  return "frame is '" + id + "', not the body frame " + expected + " that " + consumer +
+         " assumes without a sensor_frame: " +
+         (declared ? "add sensor_frame: " + id + " to " + consumer
+                   : "the transform " + expected + " <- " + id + " is missing: declare frames." + id +
+                         ": {parent: " + expected + ", rotation_rpy_deg: [...], translation: [...]} and add "
+                         "sensor_frame: " + id + " to " + consumer +
+                         " (or bodies.<name>.frame: " + id + " if the body frame is that sensor's)");
+}
+
+void Session::CheckFrameId(const Measurement& m, const SensorFrameConfig& sf, const std::vector<std::string>& bodies,
+                           const std::string& consumer) const {
+  const std::string why = FrameIdMismatch(m.frame_id, sf, bodies, consumer);
+  if (!why.empty()) throw DataError(m.origin + ": the message's " + why);
 }
 
 void Session::RefreshPredictors() {
