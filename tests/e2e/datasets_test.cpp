@@ -221,8 +221,8 @@ TEST(AnsflQuadrotor, TheHorizontalPathsClockOffset) {
 // docs/datasets.md section 2: the foot-mounted IMU, zero-velocity updates from Kestrel's SHOE.
 // The detector, run as PyShoe runs it, reproduces PyShoe's stored output (zv_shoe_opt) sample for
 // sample; against the Vicon stance labels its precision is 0.996 and recall 0.448 (it flags 27 %
-// of the samples, the labels 61 %). Measured 3D RMS after the SE(3) alignment: 0.119 m (PyShoe's
-// own metric 0.038 m beside its 0.032 m); the bound is 0.16 m.
+// of the samples, the labels 61 %). Measured 3D RMS after the SE(3) alignment: 0.125 m (PyShoe's
+// own metric 0.035 m beside its 0.032 m); the bound is 0.16 m.
 TEST(PyshoeViconZupt, KestrelsShoeReproducesPyShoesAndLocatesTheFoot) {
   const std::string file = DataDir() + "/pyshoe-vicon-zupt/data/vicon/processed/2017-11-22-11-22-03.mat";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "no data: " << file << " (set KESTREL_DATA_DIR)";
