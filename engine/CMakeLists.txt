@@ -9,17 +9,20 @@ add_library(kestrel SHARED
   src/core/params.cpp
   src/core/so3.cpp
   src/core/time.cpp
+  src/core/variable.cpp
   src/config/config_node.cpp
   src/config/validate.cpp
   src/config/params_file.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/frames.cpp
+  src/pipeline/variables.cpp
   src/pipeline/json_schema.cpp
   src/plugins/plugin_registry.cpp
   src/graph/graph.cpp
   src/graph/right_quaternion_manifold.cpp
   src/graph/state_blocks.cpp
   src/graph/state_cost.cpp
+  src/graph/variable_prior.cpp
   src/estimation/batch_estimator.cpp
   src/estimation/batch_smoother.cpp
   src/estimation/estimator.cpp

@@ -50,6 +50,7 @@ kestrel_test(engine_tests
   engine/solution_health_test.cpp
   engine/frames_test.cpp
   engine/flag_agreement_test.cpp
+  engine/variable_prior_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.

@@ -18,9 +18,16 @@ class UwbRange final : public kestrel::FactorPlugin {
         l_b_(s.params.Vector3("antenna_b")),
         has_anchor_(s.params.Has("anchor")) {
     if (has_anchor_) anchor_ = s.params.Vector3("anchor");
+    if (s.params.Has("bias")) bias_ = s.Variable("bias", kestrel::VariableKind::kVector, 1).id;
     if (s.params.Has("anchors")) {
       if (has_anchor_) s.params.Fail("anchors", "give one fixed anchor (anchor:) or a table of them (anchors:), not both");
-      for (const auto& [id, a] : s.params.Map("anchors")) anchors_[id] = a->Vector3("position");
+      for (const auto& [id, a] : s.params.Map("anchors")) {
+        anchors_[id] = a->Vector3("position");
+        if (a->Has("bias")) {
+          if (bias_ >= 0) a->Fail("bias", "give one bias for the instance (bias:) or one per anchor, not both");
+          anchor_bias_[id] = kestrel::FindVariable(*a, "bias", s.variables, kestrel::VariableKind::kVector, 1).id;
+        }
+      }
       if (anchors_.empty()) s.params.Fail("anchors", "the table is empty: {<id>: {position: [x, y, z]}, ...}");
       if (bodies_.size() != 1) s.params.Fail("anchors", "fixed anchors go with body: <name>, not between: [a, b]");
     }
@@ -36,15 +43,23 @@ class UwbRange final : public kestrel::FactorPlugin {
     if (z < 0)
       throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': range " + std::to_string(z) +
                                " m is negative");
+    using kestrel::uwb_range::BiasedRangeResidual;
     using kestrel::uwb_range::RangeResidual;
-    std::unique_ptr<RangeResidual> r;
+    int bias = bias_;
+    std::unique_ptr<RangeResidual> range;
     if (!anchors_.empty()) {
-      r = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, AnchorOf(m)));
+      range = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, AnchorOf(m)));
+      if (auto it = anchor_bias_.find(m.id); it != anchor_bias_.end()) bias = it->second;
     } else if (has_anchor_) {
-      r = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_));
+      range = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_));
     } else {
-      r = std::make_unique<RangeResidual>(z, sigma_, l_a_, l_b_);
+      range = std::make_unique<RangeResidual>(z, sigma_, l_a_, l_b_);
     }
+    std::unique_ptr<kestrel::StateResidual> r;
+    if (bias >= 0)
+      r = std::make_unique<BiasedRangeResidual>(std::move(*range), sigma_, bias);
+    else
+      r = std::move(range);
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
   }
 
@@ -67,6 +82,8 @@ class UwbRange final : public kestrel::FactorPlugin {
   std::string instance_;
   std::vector<int> bodies_;
   std::map<std::string, Eigen::Vector3d> anchors_;
+  int bias_ = -1;                           ///< the instance's bias variable, or -1
+  std::map<std::string, int> anchor_bias_;  ///< per-anchor bias variables
   double sigma_;
   Eigen::Vector3d l_a_, l_b_, anchor_ = Eigen::Vector3d::Zero();
   bool has_anchor_;
@@ -91,7 +108,12 @@ kestrel::PluginDescriptor Describe() {
   run, naming the file, line and the table's ids.
 
 A negative range is a data error (the run stops, naming the file and line).
-Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.)";
+Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.
+
+**Range bias.** `bias: <variable>` names a `variables:` entry (type vector, dim 1): a constant
+bias of every range of the instance, estimated with the trajectory,
+`r = (|...| + b - z) / sigma`. With an anchors table, each anchor may name its own
+(`anchors: {A1: {position: [...], bias: bias_a1}}`) instead.)";
   d.schema.Double("sigma", "m", "range standard deviation").Min(0, false);
   d.schema.Vector("antenna_a", 3, "m", "antenna position in the frame of the first body").Default({0, 0, 0});
   d.schema.Vector("antenna_b", 3, "m", "antenna position in the frame of the second body").Default({0, 0, 0});
@@ -99,8 +121,11 @@ Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.)";
       .Optional();
   kestrel::ParamSchema anchor;
   anchor.Vector("position", 3, "m", "anchor position in the world frame");
+  anchor.String("bias", "a vector variable of dim 1 (variables:): this anchor's constant range bias, m").Optional();
   d.schema.Map("anchors", anchor, "anchor id -> {position}: fixed anchors keyed by the measurement id (CSV id_column), "
                "with body: instead of between:").Optional();
+  d.schema.String("bias", "a vector variable of dim 1 (variables:): a constant range bias of every range of the "
+                  "instance (the link), m; the measured range is the true one plus the bias").Optional();
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<UwbRange>(s); };
   return d;
 }

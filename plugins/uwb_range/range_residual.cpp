@@ -46,4 +46,12 @@ bool RangeResidual::Evaluate(const NavState* const* x, double* residual, double*
   return true;
 }
 
+bool BiasedRangeResidual::Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                                   double* const* jacobians, double* const* variable_jacobians) const {
+  if (!range_.Evaluate(states, residual, jacobians)) return false;
+  residual[0] += variables[0][0] * inv_sigma_;
+  if (variable_jacobians && variable_jacobians[0]) variable_jacobians[0][0] = inv_sigma_;
+  return true;
+}
+
 }  // namespace kestrel::uwb_range

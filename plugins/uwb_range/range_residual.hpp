@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "kestrel/state_residual.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel::uwb_range {
 
@@ -25,6 +26,22 @@ class RangeResidual final : public StateResidual {
   Eigen::Vector3d l_a_, l_b_;
   bool anchor_ = false;
   Eigen::Vector3d p_anchor_ = Eigen::Vector3d::Zero();
+};
+
+/// The same range with an unknown constant bias b (a vector variable of dim 1, m):
+/// the measured range is the true one plus b, r = (|...| + b - z) / sigma.
+class BiasedRangeResidual final : public VariableResidual {
+ public:
+  BiasedRangeResidual(RangeResidual range, double sigma, int bias_variable)
+      : VariableResidual({bias_variable}), range_(std::move(range)), inv_sigma_(1.0 / sigma) {}
+  int Dimension() const override { return 1; }
+  int NumStates() const override { return range_.NumStates(); }
+  bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                double* const* jacobians, double* const* variable_jacobians) const override;
+
+ private:
+  RangeResidual range_;
+  double inv_sigma_;
 };
 
 }  // namespace kestrel::uwb_range

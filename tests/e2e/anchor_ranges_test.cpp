@@ -60,7 +60,7 @@ class RobustLoss : public ::testing::Test {
     std::mt19937 rng(99);
     std::normal_distribution<double> noise(0.0, 0.1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (const char* set : {"clean", "outliers"}) {
+    for (const char* set : {"clean", "outliers", "biased"}) {
       std::map<std::string, std::string> rows;  // stamp text -> the rows of the combined file
       for (int k = 0; k < 4; ++k) {
         std::string csv = "t,range\n";
@@ -68,6 +68,7 @@ class RobustLoss : public ::testing::Test {
           double z = (At(truth, t) - anchors[k]).norm() + noise(rng);
           const bool outlier = u(rng) < 0.1;
           if (std::string(set) == "outliers" && outlier) z += 2.0;
+          if (std::string(set) == "biased") z += kBias[k];
           const std::string stamp = FormatSeconds(FromSeconds(t));
           csv += stamp + "," + std::to_string(z) + "\n";
           // The combined file: every stamp has the four anchors' rows, in an order that changes.
@@ -118,7 +119,22 @@ class RobustLoss : public ::testing::Test {
     }
     table += "}}\n";
     test::WriteText(dir_->File("anchors_table.yaml"), table);
+    // The same with a range bias per anchor, estimated (variables:).
+    std::string biased = table;
+    biased.replace(biased.find("name: anchors_table\n"), std::string("name: anchors_table\n").size(),
+                   "name: anchors_bias\nvariables:\n");
+    for (int k = 0; k < 4; ++k) {
+      const std::string v = "bias_a" + std::to_string(k);
+      biased.insert(biased.find("data:\n"), "  " + v + ": {type: vector, dim: 1, prior: {sigma: 1.0}}\n");
+      const std::string key = "A" + std::to_string(k) + ": {position: [";
+      const std::size_t at = biased.find("]}", biased.find(key));
+      biased.insert(at + 1, ", bias: " + v);
+    }
+    biased.replace(biased.find("estimator: {covariance: false}"), std::string("estimator: {covariance: false}").size(),
+                   "estimator: {covariance: true}");  // the variables' sigmas
+    test::WriteText(dir_->File("anchors_bias.yaml"), biased);
   }
+  static constexpr double kBias[4] = {0.3, -0.2, 0.1, 0.4};  ///< m, per anchor (set "biased")
   static void TearDownTestSuite() { delete dir_; }
 
   /// Positions of a run's trajectory_uav.tum, by stamp text.
@@ -146,6 +162,7 @@ class RobustLoss : public ::testing::Test {
   static test::TempDir* dir_;
 };
 test::TempDir* RobustLoss::dir_ = nullptr;
+constexpr double RobustLoss::kBias[4];
 
 TEST_F(RobustLoss, KeepsTenPercentNonLineOfSightOutliersHarmless) {
   const double clean = Rms("clean", "clean", "");
@@ -219,6 +236,79 @@ TEST_F(RobustLoss, AnchorIdsThatDoNotMatchAreErrorsNamingTheLine) {
   EXPECT_NE(r.output.find("no rows of the id(s) this topic keeps (ids: [B3]) in column anchor; the ids in the file: A"),
             std::string::npos)
       << r.output;
+}
+
+// Issue 11: a constant range bias per anchor, as variables. Ignored, it pulls the track away;
+// estimated, each bias is recovered within 3 sigma and the track is as good as without bias.
+TEST_F(RobustLoss, RangeBiasesAreEstimatedAsVariables) {
+  const double clean = Rms("tclean", "clean", "", "anchors_table.yaml");
+  const double ignored = Rms("ignored", "biased", "", "anchors_table.yaml");
+  const double estimated = Rms("estimated", "biased", "", "anchors_bias.yaml");
+  RecordProperty("clean_rms_m", std::to_string(clean));
+  RecordProperty("bias_ignored_rms_m", std::to_string(ignored));
+  RecordProperty("bias_estimated_rms_m", std::to_string(estimated));
+  EXPECT_GT(ignored, 1.5 * clean);
+  EXPECT_LT(estimated, 1.2 * clean + 0.01);
+  auto s = nlohmann::json::parse(test::ReadText(dir_->File("out_estimated/summary.json")));
+  for (int k = 0; k < 4; ++k) {
+    const auto& v = s["variables"]["bias_a" + std::to_string(k)];
+    ASSERT_TRUE(v["sigma"].is_array()) << v.dump();
+    const double value = v["value"][0], sigma = v["sigma"][0];
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(sigma, 0.1);
+    EXPECT_LT(std::abs(value - kBias[k]), 3 * sigma) << "bias_a" << k << ": " << value << " +- " << sigma;
+  }
+  // variables.csv: one row per component.
+  const std::string csv = test::ReadText(dir_->File("out_estimated/variables.csv"));
+  EXPECT_EQ(csv.rfind("name,kind,component,value,sigma,initial\nbias_a0,vector,0,", 0), 0u) << csv;
+  // The fixed-lag estimator keeps them in every window: close to the batch's values.
+  const std::string out = dir_->File("out_estimated_fl");
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " run " + dir_->File("anchors_bias.yaml") + " -q --set data.dir=" +
+                            dir_->File("biased") + " --set estimator.type=fixed_lag --set estimator.window_s=3 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto f = nlohmann::json::parse(test::ReadText(out + "/summary.json"));
+  for (int k = 0; k < 4; ++k) {
+    const double value = f["variables"]["bias_a" + std::to_string(k)]["value"][0];
+    EXPECT_NEAR(value, kBias[k], 0.1) << "fixed-lag bias_a" << k;
+  }
+}
+
+TEST_F(RobustLoss, BadVariablesAreClearErrorsAllAtOnce) {
+  const std::string good = test::ReadText(dir_->File("anchors_bias.yaml"));
+  auto validate = [&](std::string yaml, const std::vector<std::pair<std::string, std::string>>& edits) {
+    for (const auto& [from, to] : edits) {
+      const std::size_t at = yaml.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) yaml.replace(at, from.size(), to);
+    }
+    test::WriteText(dir_->File("bad_variables.yaml"), yaml);
+    return test::RunCommand(std::string(KESTREL_BIN) + " validate " + dir_->File("bad_variables.yaml") +
+                            " --set data.dir=" + dir_->File("biased"));
+  };
+  // The section itself: a negative sigma, a quaternion that is not unit, a missing dim.
+  auto r = validate(good, {{"bias_a0: {type: vector, dim: 1, prior: {sigma: 1.0}}", "bias_a0: {type: vector, dim: 1, "
+                            "prior: {sigma: -1}}\n  rot: {type: rotation, initial_quaternion: [0, 0, 0, 2]}\n  "
+                            "off: {type: vector}"}});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("bad_variables.yaml:4:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("variables.bias_a0.prior.sigma: expected a number > 0, found -1"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("variables.rot.initial_quaternion: not a unit quaternion (norm 2"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("variables.off.dim: type vector needs its dimension (dim: 1..3)"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("3 configuration errors"), std::string::npos) << r.output;
+  // Factors naming them: a variable that does not exist, one of the wrong dimension (an
+  // instance stops at its first error; other instances are checked as well).
+  r = validate(good, {{"bias: bias_a1", "bias: bias_a9"}});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("bad_variables.yaml:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("factors.uwb.anchors.A1.bias: no variable named 'bias_a9' (did you mean 'bias_a0'?); "
+                          "declared under variables: bias_a0, bias_a1, bias_a2, bias_a3"),
+            std::string::npos) << r.output;
+  r = validate(good, {{"bias_a2: {type: vector, dim: 1", "bias_a2: {type: vector, dim: 3"}});
+  EXPECT_NE(r.output.find("factors.uwb.anchors.A2.bias: variable 'bias_a2' is a vector of dim 3; this parameter takes "
+                          "a vector of dim 1"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -21,6 +21,30 @@ TEST(RangeResidual, ValueWithAntennas) {
   EXPECT_NEAR(res, 0.0, 1e-12);
 }
 
+// Issue 11: a range bias as a variable: r = (|...| + b - z) / sigma.
+TEST(BiasedRangeResidual, AddsTheBiasAndItsJacobiansMatchNumeric) {
+  NavState a;
+  a.p_W = Eigen::Vector3d(3, 4, 0);
+  BiasedRangeResidual r(RangeResidual::ToAnchor(5.2, 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), 0.1, 0);
+  const NavState* xs[] = {&a};
+  const double bias = 0.2;
+  const double* vs[] = {&bias};
+  double res = 1;
+  ASSERT_TRUE(r.Evaluate(xs, vs, &res, nullptr, nullptr));
+  EXPECT_NEAR(res, 0.0, 1e-12);  // 5 m true + 0.2 m bias = 5.2 m measured
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    BiasedRangeResidual between(RangeResidual(4.0, 0.1, Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.3, 0.1, 0.4)),
+                                0.1, 3);
+    auto c = testing::CheckJacobians(between, {testing::RandomState(seed), testing::RandomState(seed + 100)},
+                                     {{VariableKind::kVector, {0.05 * seed}}});
+    EXPECT_TRUE(c.ok) << c.report;
+    // Given without its variable, the check says so instead of passing.
+    auto missing = testing::CheckJacobians(between, {testing::RandomState(seed), testing::RandomState(seed + 100)});
+    EXPECT_FALSE(missing.ok);
+    EXPECT_NE(missing.report.find("takes 1 variables"), std::string::npos) << missing.report;
+  }
+}
+
 TEST(RangeResidual, JacobiansMatchNumericBetweenBodiesAndToAnAnchor) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     RangeResidual between(4.0, 0.1, Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.3, 0.1, 0.4));

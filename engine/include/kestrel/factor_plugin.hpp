@@ -10,6 +10,7 @@
 #include "kestrel/measurement.hpp"
 #include "kestrel/params.hpp"
 #include "kestrel/sensor_frame.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel {
 
@@ -25,6 +26,15 @@ struct FactorSetup {
   /// empty when it names none (the measurements are in the body frame). Only
   /// plugins with PluginDescriptor::takes_sensor_frame get one.
   std::optional<SensorFrame> sensor_frame;
+  /// Every variable declared under `variables:`; find one a parameter names
+  /// with Variable().
+  std::vector<VariableInfo> variables;
+
+  /// The variable that the string parameter `key` names, of `kind` and
+  /// dimension `dim` (0: any); a ConfigError at the key otherwise.
+  const VariableInfo& Variable(const std::string& key, VariableKind kind, int dim = 0) const {
+    return FindVariable(params, key, variables, kind, dim);
+  }
 };
 
 class FactorPlugin {

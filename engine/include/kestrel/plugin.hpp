@@ -45,7 +45,7 @@
 /// breaks binary compatibility (layout of a struct a plugin sees, a virtual
 /// function added, removed or changed, a changed meaning); see docs/plugin-guide.md.
 #ifndef KESTREL_PLUGIN_API_VERSION
-#define KESTREL_PLUGIN_API_VERSION 7
+#define KESTREL_PLUGIN_API_VERSION 8
 #endif
 
 namespace kestrel {
@@ -98,7 +98,7 @@ inline std::uint64_t PluginLayoutFingerprint() {
                                  sizeof(StateInfo),   sizeof(FactorSetup),     sizeof(MotionSetup),
                                  sizeof(SourceSetup), sizeof(TopicInfo),       sizeof(PluginDescriptor),
                                  sizeof(Error),       sizeof(ConfigError),     sizeof(Diagnostic),
-                                 sizeof(SensorFrame), sizeof(StreamSetup)};
+                                 sizeof(SensorFrame), sizeof(StreamSetup), sizeof(VariableInfo)};
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the sizes
   for (std::uint64_t v : sizes) h = (h ^ v) * 1099511628211ULL;
   return h;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "kestrel/nav_state.hpp"
 
@@ -36,6 +37,14 @@ class StateResidual {
   /// (the solver then shortens its step). Never throws.
   virtual bool Evaluate(const NavState* const* states, double* residual,
                         double* const* jacobians) const = 0;
+
+  /// The variables (kestrel/variable.hpp) the residual also depends on, by id;
+  /// none for a residual on states only. A residual with variables derives
+  /// from VariableResidual, which gives its own Evaluate with them.
+  virtual const std::vector<int>& VariableIds() const {
+    static const std::vector<int> kNone;
+    return kNone;
+  }
 };
 
 }  // namespace kestrel

@@ -80,7 +80,7 @@ void BatchEstimator::Finish(EstimatorHost& host) {
   SolutionHealth& health = host.health();
   health.CheckStates(g, {}, {});
   if (pipeline_.estimator.Bool("covariance") && !health.diverged()) {
-    rep.sigmas = smoother_.MarginalSigmas(g, &rep.covariance_error);
+    rep.sigmas = smoother_.MarginalSigmas(g, &rep.covariance_error, &rep.variable_sigmas);
     health.CheckCovariance(rep.covariance_error);
   }
   health.CheckInstances(host.all_stats());

@@ -33,6 +33,12 @@ void BatchSmoother::Build(Graph& graph) {
       }
     }
   }
+  for (int id = 0; id < graph.NumVariables(); ++id) {
+    GraphVariable& v = graph.variable(id);
+    if (!problem_->HasParameterBlock(v.value.data())) continue;
+    if (v.info.kind == VariableKind::kRotation) problem_->SetManifold(v.value.data(), &manifold_);
+    if (v.info.fixed) problem_->SetParameterBlockConstant(v.value.data());
+  }
 }
 
 namespace {
@@ -58,8 +64,8 @@ SolveReport BatchSmoother::Solve(Graph& graph, const StopFn& stop) {
   return RunSolver(o, problem_.get());
 }
 
-std::vector<std::vector<NavState::Tangent>> BatchSmoother::MarginalSigmas(Graph& graph,
-                                                                         std::string* error) {
+std::vector<std::vector<NavState::Tangent>> BatchSmoother::MarginalSigmas(
+    Graph& graph, std::string* error, std::vector<std::vector<double>>* variable_sigmas) {
   std::vector<std::vector<NavState::Tangent>> out(graph.NumBodies());
   if (!problem_) {
     *error = "no problem solved";
@@ -79,6 +85,11 @@ std::vector<std::vector<NavState::Tangent>> BatchSmoother::MarginalSigmas(Graph&
           pairs.emplace_back(blk, blk);
       }
     }
+  auto estimated = [&](double* blk) { return problem_->HasParameterBlock(blk) && !problem_->IsParameterBlockConstant(blk); };
+  for (int id = 0; id < graph.NumVariables(); ++id) {
+    double* blk = graph.variable(id).value.data();
+    if (estimated(blk)) pairs.emplace_back(blk, blk);
+  }
   if (!cov.Compute(pairs, problem_.get())) {
     *error = "the marginal covariance could not be computed (the problem is rank deficient: some state is not constrained)";
     return {};
@@ -97,6 +108,17 @@ std::vector<std::vector<NavState::Tangent>> BatchSmoother::MarginalSigmas(Graph&
       }
       out[b].push_back(sig);
     }
+  if (variable_sigmas) {
+    variable_sigmas->assign(static_cast<std::size_t>(graph.NumVariables()), {});
+    for (int id = 0; id < graph.NumVariables(); ++id) {
+      GraphVariable& v = graph.variable(id);
+      if (!estimated(v.value.data())) continue;
+      const int n = v.info.dim;
+      std::vector<double> c(static_cast<std::size_t>(n * n));
+      cov.GetCovarianceBlockInTangentSpace(v.value.data(), v.value.data(), c.data());
+      for (int i = 0; i < n; ++i) (*variable_sigmas)[id].push_back(std::sqrt(std::max(0.0, c[(n + 1) * i])));
+    }
+  }
   return out;
 }
 

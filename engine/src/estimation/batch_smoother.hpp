@@ -31,7 +31,10 @@ class BatchSmoother {
   /// Marginal standard deviations of every variable state's tangent (15 per
   /// state, NaN where a block is constant) after Solve. Empty with a message
   /// when Ceres cannot compute them (rank-deficient problem).
-  std::vector<std::vector<NavState::Tangent>> MarginalSigmas(Graph& graph, std::string* error);
+  /// `variable_sigmas` (nullptr: not wanted) receives each variable's 1-sigma per
+  /// tangent axis (empty for a fixed one or one no factor uses).
+  std::vector<std::vector<NavState::Tangent>> MarginalSigmas(Graph& graph, std::string* error,
+                                                             std::vector<std::vector<double>>* variable_sigmas = nullptr);
 
  private:
   void Build(Graph& graph);

@@ -43,6 +43,7 @@ void FixedLagSmoother::RegisterState(Graph& graph, const StateRef& s) {
 }
 
 BlockInfo FixedLagSmoother::Info(double* block) const {
+  if (auto v = variable_blocks_.find(block); v != variable_blocks_.end()) return v->second;
   BlockInfo b;
   b.data = block;
   auto it = owner_.find(block);
@@ -69,6 +70,18 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
       continue;
     }
     for (const auto& s : f.states) RegisterState(graph, s);
+    // Variables stay in the window for good: never marginalised, their information
+    // gathers in the priors of the states that leave.
+    for (int id : f.variables) {
+      GraphVariable& v = graph.variable(id);
+      BlockInfo bi;
+      bi.data = v.value.data();
+      bi.ambient = v.ambient;
+      bi.quaternion = v.info.kind == VariableKind::kRotation;
+      bi.tangent = v.info.fixed ? 0 : v.info.dim;
+      bi.shared = true;
+      variable_blocks_[bi.data] = bi;
+    }
     if (f.rejected) continue;
     if (options_.min_epochs > 0 && is_epoch_ && is_epoch_(f)) {
       epochs_.insert(f.stamp);
@@ -265,8 +278,12 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
   };
   std::vector<const Active*> involved;
   std::vector<Active> keep;
+  // A marginal prior left on variables alone (its states all gone) joins every
+  // marginalisation, so that the variables' information stays in one prior
+  // instead of one more per group.
+  auto variables_only = [](const Active& a) { return a.factor < 0 && a.states.empty(); };
   for (const auto& a : active_)
-    if (touches(a.states)) involved.push_back(&a);
+    if (touches(a.states) || variables_only(a)) involved.push_back(&a);
   MarginalizationResult m = Marginalize(Terms(graph, involved), remove,
                                         [this](double* b) { return Info(b); });
   std::set<const MarginalPrior*> old_priors;
@@ -280,7 +297,7 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
     }
   }
   for (auto& a : active_)
-    if (!touches(a.states)) keep.push_back(std::move(a));
+    if (!touches(a.states) && !variables_only(a)) keep.push_back(std::move(a));
   active_ = std::move(keep);
   std::vector<int> still;
   for (int i : rejected_live_) {
@@ -301,8 +318,9 @@ void FixedLagSmoother::MarginalizeGroup(Graph& graph, const std::set<std::pair<i
     Active a;
     a.prior = m.prior.get();
     for (const auto& bi : m.prior->blocks()) {
-      const Owner& o = owner_.at(bi.data);
-      if (std::find(a.states.begin(), a.states.end(), o.state) == a.states.end()) a.states.push_back(o.state);
+      auto o = owner_.find(bi.data);
+      if (o == owner_.end()) continue;  // a variable's block: it stays in every window
+      if (std::find(a.states.begin(), a.states.end(), o->second.state) == a.states.end()) a.states.push_back(o->second.state);
     }
     active_.push_back(std::move(a));
     priors_.push_back(std::move(m.prior));
@@ -359,6 +377,11 @@ void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {
     }
   };
   for (const auto& c : order) place(c);
+  for (const auto& [data, bi] : variable_blocks_) {  // the variables are in every window
+    if (bi.tangent == 0) continue;
+    column[data] = n;
+    n += bi.tangent;
+  }
   const int tail_start = n;
   for (const auto& c : tail) {
     newest_cov_offsets_[c.body] = n - tail_start;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <set>
+#include <map>
 #include <unordered_map>
 #include <vector>
 
@@ -146,6 +147,7 @@ class FixedLagSmoother {
     bool position_only = false;
   };
   std::unordered_map<const double*, Owner> owner_;
+  std::map<double*, BlockInfo> variable_blocks_;  ///< the variables' blocks (kestrel/variable.hpp), kept for good
   std::function<bool(const GraphFactor&)> is_epoch_;
   std::set<Time> epochs_;  ///< the newest distinct epoch stamps (at most min_epochs kept)
   Eigen::MatrixXd newest_cov_;

@@ -25,6 +25,9 @@ struct BlockInfo {
   int ambient = 0;          ///< size of the block in memory
   int tangent = 0;          ///< 0: held constant (no columns)
   bool quaternion = false;  ///< right-perturbed unit quaternion (4 ambient, 3 tangent), x y z w
+  /// Shared by many terms (a variable beyond the states): the window solver orders
+  /// its columns last, which keeps the factorisation of a chain of states banded.
+  bool shared = false;
 };
 
 /// A residual block to linearise: a Ceres cost on `blocks` with an optional loss.

@@ -14,6 +14,7 @@
 #include "evaluation/flag_agreement.hpp"
 #include "evaluation/trajectory_metrics.hpp"
 #include "kestrel/nav_state.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel {
 
@@ -41,7 +42,19 @@ struct StreamStats {
   std::optional<FlagAgreementCounts> agreement;  ///< with streams.X.reference
 };
 
+/// A variable's estimate at the end of the run (kestrel/variable.hpp).
+struct VariableEstimate {
+  VariableInfo info;
+  std::vector<double> value;    ///< ambient: a vector's values, a rotation's quaternion x y z w
+  std::vector<double> initial;  ///< as declared
+  std::vector<double> sigma;    ///< 1-sigma per tangent axis (empty: not computed)
+};
+
 struct RunReport {
+  std::vector<VariableEstimate> variables;  ///< every declared variable, in file order
+  /// Per variable (graph id): 1-sigma per tangent axis from the batch's marginal
+  /// covariance (empty: not computed, fixed, or fixed-lag).
+  std::vector<std::vector<double>> variable_sigmas;
   std::string estimator;  ///< "batch" or "fixed_lag"
   std::vector<SolveReport> solves;  ///< the final (batch) solves
   int initialisation_updates = 0;   ///< batch: fixed-lag updates of the initialisation pass

@@ -1,4 +1,5 @@
 #include "estimation/session.hpp"
+#include "graph/variable_prior.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -196,6 +197,9 @@ void Session::Prepare() {
     if (!bc.follow.empty()) bodies_[pipeline_.BodyIndex(bc.follow)].followers.push_back(static_cast<int>(b));
   }
 
+  // Variables beyond the states: in the graph before the factors that name them.
+  std::vector<VariableInfo> variables;
+  for (const auto& vd : pipeline_.variables) variables.push_back(graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info);
   for (const auto& fc : pipeline_.factors) {
     if (!fc.enabled) continue;
     const PluginDescriptor& d = fc.plugin->d();
@@ -206,6 +210,7 @@ void Session::Prepare() {
     for (const auto& b : fc.bodies) fs.body_ids.push_back(pipeline_.BodyIndex(b));
     fs.params = fc.params;
     fs.sensor_frame = fc.sensor_frame.resolved;
+    fs.variables = variables;
     if (!d.accepted_types.empty()) {
       if (fc.topic.empty()) {
         sink.Add(fc.where, key + ".topic", "plugin '" + d.name + "' needs a topic of type " + Join(d.accepted_types));
@@ -248,6 +253,16 @@ void Session::Prepare() {
   sink.ThrowIfAny();
   estimator_ = MakeEstimator(pipeline_);
   report_.estimator = pipeline_.estimator.String("type");
+  for (std::size_t k = 0; k < pipeline_.variables.size(); ++k) {
+    const VariableDecl& vd = pipeline_.variables[k];
+    if (!vd.prior) continue;
+    current_instance_ = static_cast<int>(stats_.size());
+    stats_.push_back({"variables." + vd.info.name + ".prior", "(engine)", "prior"});
+    instances_.push_back({});
+    AddOn({}, std::make_unique<VariablePrior>(static_cast<int>(k), vd.info.kind, vd.prior->mean, vd.prior->sigma),
+          nullptr);
+  }
+  current_instance_ = -1;
   const std::vector<std::string> formats = pipeline_.outputs.StringList("trajectory");
   auto wants = [&](const char* f) { return std::find(formats.begin(), formats.end(), f) != formats.end(); };
   archive_.SetFormats(wants("tum"), wants("csv"));
@@ -310,6 +325,15 @@ void Session::Run() {
     report_.streams.push_back(s.stats);
   }
   report_.source_dropped = source_->Dropped();
+  for (int id = 0; id < graph_.NumVariables(); ++id) {
+    const GraphVariable& v = graph_.variable(id);
+    VariableEstimate e;
+    e.info = v.info;
+    e.value.assign(v.value.begin(), v.value.begin() + v.ambient);
+    e.initial = v.initial;
+    if (static_cast<std::size_t>(id) < report_.variable_sigmas.size()) e.sigma = report_.variable_sigmas[id];
+    report_.variables.push_back(std::move(e));
+  }
   report_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -103,6 +103,9 @@ class Session final : public FactorContext, public EstimatorHost {
     std::optional<Time> truth_first;       ///< initial.from: truth: the truth's first stamp (PreRead)
     std::optional<Eigen::Quaterniond> attitude_start;  ///< initial.attitude_from (PreRead)
   };
+  /// The variable blocks of a residual's VariableIds(); a PluginError naming `who`
+  /// when an id does not exist or the residual is not a VariableResidual.
+  std::vector<StateCost::VariableSlot> VariableSlots(const StateResidual& r, const std::string& who) const;
   /// Why `frame_id` is not the frame a consumer of its topic expects (its
   /// sensor_frame, or else one of its bodies' frames), or "" when it is.
   std::string FrameIdMismatch(const std::string& frame_id, const SensorFrameConfig& sf,

@@ -17,6 +17,21 @@ bool Session::Accepts(const StateRef& s, InstanceStats& st) {
   return false;
 }
 
+std::vector<StateCost::VariableSlot> Session::VariableSlots(const StateResidual& r, const std::string& who) const {
+  std::vector<StateCost::VariableSlot> out;
+  const std::vector<int>& ids = r.VariableIds();
+  if (!ids.empty() && !dynamic_cast<const VariableResidual*>(&r))
+    throw PluginError("'" + who + "': a residual that lists variables must derive from VariableResidual");
+  for (int id : ids) {
+    if (id < 0 || id >= graph_.NumVariables())
+      throw PluginError("'" + who + "': a residual on variable id " + std::to_string(id) + ", which does not exist (" +
+                        std::to_string(graph_.NumVariables()) + " declared)");
+    const GraphVariable& v = graph_.variable(id);
+    out.push_back({v.ambient, v.info.kind == VariableKind::kRotation});
+  }
+  return out;
+}
+
 void Session::AddAt(Time stamp, const std::vector<int>& bodies,
                     std::unique_ptr<StateResidual> residual, const Measurement* m) {
   const std::string& who = stats_.at(current_instance_).name;
@@ -97,7 +112,8 @@ bool Session::TryResolve(Request& r, bool final_pass) {
     slots.push_back(std::move(slot));
   }
   GraphFactor f;
-  f.cost = std::make_unique<StateCost>(r.residual, std::move(slots));
+  f.cost = std::make_unique<StateCost>(r.residual, std::move(slots), VariableSlots(*r.residual, st.name));
+  f.variables = r.residual->VariableIds();
   f.states = std::move(refs);
   f.slot_times = std::move(times);
   f.instance = r.instance;
@@ -129,8 +145,10 @@ void Session::AddOn(const std::vector<StateRef>& states, std::unique_ptr<StateRe
   for (const auto& s : states) times.push_back(graph_.States(s.body)[s.index].stamp);
   const Instance& inst = instances_.at(current_instance_);
   GraphFactor f;
+  f.variables = residual->VariableIds();
+  std::vector<StateCost::VariableSlot> variable_slots = VariableSlots(*residual, who);
   f.cost = std::make_unique<StateCost>(std::shared_ptr<StateResidual>(std::move(residual)),
-                                       std::vector<StateCost::Slot>(states.size()));
+                                       std::vector<StateCost::Slot>(states.size()), std::move(variable_slots));
   f.states = states;
   f.slot_times = times;
   f.instance = current_instance_;

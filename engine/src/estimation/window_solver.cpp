@@ -66,25 +66,31 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   SolveReport rep;
   rep.usable = true;
-  // Columns of the variable blocks, in order of first appearance.
+  // Columns of the variable blocks, in order of first appearance; shared blocks
+  // (BlockInfo::shared) after all the others.
   std::unordered_map<const double*, int> index;
   std::vector<Column> cols;
   int n = 0;
-  for (const auto& t : terms)
-    for (double* b : t.blocks) {
-      if (index.count(b)) continue;
-      const BlockInfo bi = info(b);
-      index[b] = bi.tangent > 0 ? static_cast<int>(cols.size()) : -1;
-      if (bi.tangent == 0) continue;
-      if (bi.tangent != 3) {
-        rep.usable = false;
-        rep.termination = "FAILURE";
-        rep.message = "the window solver takes blocks of tangent size 3 only";
-        return rep;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& t : terms)
+      for (double* b : t.blocks) {
+        if (index.count(b)) continue;
+        const BlockInfo bi = info(b);
+        if (bi.shared && pass == 0) continue;
+        index[b] = bi.tangent > 0 ? static_cast<int>(cols.size()) : -1;
+        if (bi.tangent == 0) continue;
+        if (bi.tangent > 3) {
+          rep.usable = false;
+          rep.termination = "FAILURE";
+          rep.message = "the window solver takes blocks of tangent size 1 to 3 only";
+          return rep;
+        }
+        // Every block takes 3 columns: a smaller one (a variable of dim 1 or 2) leaves the
+        // rest with zero Jacobian and gradient, where the damping gives a zero step.
+        cols.push_back({bi, n});
+        n += 3;
       }
-      cols.push_back({bi, n});
-      n += bi.tangent;
-    }
+  }
   if (terms.empty() || n == 0) {
     rep.empty = true;
     return rep;
@@ -166,6 +172,13 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
           return rep;
         }
         const std::size_t nb = term_cols[t].size();
+        for (std::size_t a = 0; a < nb; ++a) {
+          const int ca = term_cols[t][a];
+          if (ca < 0 || cols[ca].info.tangent == 3 || lt.J[a].size() == 0) continue;
+          LinearizedTerm::Jacobian padded = LinearizedTerm::Jacobian::Zero(lt.J[a].rows(), 3);
+          padded.leftCols(lt.J[a].cols()) = lt.J[a];
+          lt.J[a].swap(padded);
+        }
         // Blocks a residual does not depend on (a bias random walk's attitude
         // columns, an IMU factor's second biases, ...) have zero Jacobians:
         // no products for them.

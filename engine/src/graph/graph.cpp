@@ -26,6 +26,20 @@ StateRef Graph::AddState(int body, Time stamp, const NavState& guess) {
   return ref;
 }
 
+int Graph::AddVariable(VariableInfo info, const std::vector<double>& initial) {
+  GraphVariable v;
+  info.id = static_cast<int>(variables_.size());
+  v.ambient = info.kind == VariableKind::kRotation ? 4 : info.dim;
+  if (static_cast<int>(initial.size()) != v.ambient || v.ambient > static_cast<int>(v.value.size()))
+    throw std::invalid_argument("variable '" + info.name + "': " + std::to_string(initial.size()) +
+                                " initial values for " + std::to_string(v.ambient));
+  std::copy(initial.begin(), initial.end(), v.value.begin());
+  v.initial = initial;
+  v.info = std::move(info);
+  variables_.push_back(std::move(v));
+  return variables_.back().info.id;
+}
+
 StateBlocks& Graph::BlocksOf(Body& b, const StateRef& s) {
   if (s.index < 0 || static_cast<std::size_t>(s.index) < b.states.first())
     throw std::out_of_range("state " + std::to_string(s.index) + " of body '" + b.name + "' has left the graph");
@@ -50,6 +64,8 @@ void Graph::RetireFactors(std::size_t end) {
 long Graph::TangentDimension() const {
   long n = 0;
   for (const auto& b : bodies_) n += static_cast<long>(b.states.size()) * (b.position_only ? 3 : NavState::kTangentDim);
+  for (const auto& v : variables_)
+    if (!v.info.fixed) n += v.info.dim;
   return n;
 }
 
@@ -69,6 +85,7 @@ std::vector<double*> Graph::ParameterBlocks(const GraphFactor& f) {
     StateBlocks& b = Blocks(s);
     for (int k = 0; k < StateBlocks::kNumBlocks; ++k) blocks.push_back(b.Block(k));
   }
+  for (int id : f.variables) blocks.push_back(variable(id).value.data());
   return blocks;
 }
 

@@ -10,6 +10,7 @@
 
 #include <ceres/loss_function.h>
 
+#include <array>
 #include <deque>
 #include <memory>
 #include <string>
@@ -18,12 +19,22 @@
 #include "graph/state_blocks.hpp"
 #include "graph/state_cost.hpp"
 #include "kestrel/factor_context.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel {
+
+/// A variable beyond the states (kestrel/variable.hpp): one parameter block.
+struct GraphVariable {
+  VariableInfo info;
+  int ambient = 0;                  ///< values in memory: dim for a vector, 4 for a rotation
+  std::array<double, 9> value{};    ///< a vector's values, or a rotation's quaternion x y z w
+  std::vector<double> initial;      ///< as declared (ambient values)
+};
 
 struct GraphFactor {
   std::unique_ptr<StateCost> cost;  ///< nullptr once released (marginalised by the fixed-lag smoother)
   std::vector<StateRef> states;   ///< the base graph states of the slots, in order (1 or 2 per slot)
+  std::vector<int> variables;     ///< the variables after the states' blocks (VariableResidual::VariableIds)
   std::vector<Time> slot_times;   ///< when each slot is evaluated (== state time if plain)
   int instance = -1;              ///< index into the session's instances
   ceres::LossFunction* loss = nullptr;  ///< not owned
@@ -47,6 +58,12 @@ class Graph {
   StateRef AddState(int body, Time stamp, const NavState& guess);
 
   int NumBodies() const { return static_cast<int>(bodies_.size()); }
+
+  /// Adds a variable with its initial value (ambient values); its id is its index.
+  int AddVariable(VariableInfo info, const std::vector<double>& initial);
+  int NumVariables() const { return static_cast<int>(variables_.size()); }
+  GraphVariable& variable(int id) { return variables_.at(static_cast<std::size_t>(id)); }
+  const GraphVariable& variable(int id) const { return variables_.at(static_cast<std::size_t>(id)); }
   const Body& body(int b) const { return bodies_.at(b); }
   StateBlocks& Blocks(const StateRef& s) { return BlocksOf(bodies_.at(s.body), s); }
   const StateBlocks& Blocks(const StateRef& s) const { return BlocksOf(const_cast<Body&>(bodies_.at(s.body)), s); }
@@ -58,7 +75,8 @@ class Graph {
   /// are freed; no factor still in use may touch them).
   void RetireStates(int body, std::size_t end);
 
-  /// Tangent dimensions of every state created (15 each; 3 for a position-only body).
+  /// Tangent dimensions of every state created (15 each; 3 for a position-only body)
+  /// and of every variable that is not fixed.
   long TangentDimension() const;
 
   /// Index of the last state of `body` with stamp <= t, or -1 when none
@@ -80,7 +98,7 @@ class Graph {
   /// their index is below `end`.
   void RetireFactors(std::size_t end);
 
-  /// The parameter blocks of a factor, five per base state.
+  /// The parameter blocks of a factor, five per base state, then one per variable.
   std::vector<double*> ParameterBlocks(const GraphFactor& f);
   /// Squared norm of the whitened residual at the current values (no loss);
   /// -1 when it cannot be evaluated or the factor was released.
@@ -90,6 +108,7 @@ class Graph {
   static StateBlocks& BlocksOf(Body& b, const StateRef& s);
 
   std::vector<Body> bodies_;
+  std::deque<GraphVariable> variables_;  ///< stable addresses
   std::deque<GraphFactor> factors_;
   std::size_t first_factor_ = 0;
 };

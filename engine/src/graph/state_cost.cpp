@@ -6,16 +6,19 @@
 
 #include "graph/right_quaternion_manifold.hpp"
 #include "graph/state_blocks.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel {
 
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-StateCost::StateCost(std::shared_ptr<const StateResidual> residual, std::vector<Slot> slots)
-    : residual_(std::move(residual)), slots_(std::move(slots)) {
+StateCost::StateCost(std::shared_ptr<const StateResidual> residual, std::vector<Slot> slots,
+                     std::vector<VariableSlot> variables)
+    : residual_(std::move(residual)), slots_(std::move(slots)), variables_(std::move(variables)) {
   set_num_residuals(residual_->Dimension());
   for (int k = 0; k < NumBases(); ++k)
     for (int size : StateBlocks::kAmbientSizes) mutable_parameter_block_sizes()->push_back(size);
+  for (const auto& v : variables_) mutable_parameter_block_sizes()->push_back(v.ambient);
 }
 
 int StateCost::NumBases() const {
@@ -48,6 +51,8 @@ struct Scratch {
   std::vector<double> J_tan;       ///< rows x D per slot, row-major
   std::vector<double*> J_ptrs;
   std::vector<double> J_product;   ///< rows x D
+  std::vector<double> J_var;       ///< rows x 3 per rotation variable (ambient Jacobians)
+  std::vector<double*> J_var_ptrs;
 };
 
 Scratch& ThreadScratch() {
@@ -113,7 +118,14 @@ bool StateCost::EvaluateImpl(double const* const* parameters, double* residuals,
     }
     w.ptrs[k] = &at[k];
   }
-  if (!want) return residual_->Evaluate(w.ptrs.data(), residuals, nullptr);
+  const int nv = static_cast<int>(variables_.size());
+  const double* const* var_values = parameters + B * nb;
+  auto evaluate = [&](double* const* J_states, double* const* J_vars) {
+    if (nv == 0) return residual_->Evaluate(w.ptrs.data(), residuals, J_states);
+    return static_cast<const VariableResidual&>(*residual_).Evaluate(w.ptrs.data(), var_values, residuals, J_states,
+                                                                      J_vars);
+  };
+  if (!want) return evaluate(nullptr, nullptr);
 
   auto base_wanted = [&](int b) {
     for (int j = 0; j < B; ++j)
@@ -132,7 +144,23 @@ bool StateCost::EvaluateImpl(double const* const* parameters, double* residuals,
       std::fill(w.J_ptrs[k], w.J_ptrs[k] + slot_size, 0.0);
     }
   }
-  if (!residual_->Evaluate(w.ptrs.data(), residuals, w.J_ptrs.data())) return false;
+  // Variable Jacobians: a vector's straight into its block; a rotation's tangent one
+  // into the workspace, then lifted to the quaternion's 4 columns (unless tangent).
+  if (static_cast<int>(w.J_var_ptrs.size()) < nv) w.J_var_ptrs.resize(nv);
+  if (w.J_var.size() < static_cast<std::size_t>(rows) * 3 * nv) w.J_var.resize(static_cast<std::size_t>(rows) * 3 * nv);
+  for (int k = 0; k < nv; ++k) {
+    double* out = jacobians[B * nb + k];
+    w.J_var_ptrs[k] = out && variables_[k].rotation && !tangent ? w.J_var.data() + static_cast<std::size_t>(rows) * 3 * k
+                                                                : out;
+  }
+  if (!evaluate(w.J_ptrs.data(), nv ? w.J_var_ptrs.data() : nullptr)) return false;
+  for (int k = 0; k < nv; ++k) {
+    double* out = jacobians[B * nb + k];
+    if (!out || !variables_[k].rotation || tangent) continue;
+    const double* q = var_values[k];
+    Eigen::Map<RowMat>(out, rows, 4).noalias() =
+        Eigen::Map<const RowMat>(w.J_var_ptrs[k], rows, 3) * TangentLift(Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
+  }
 
   for (int k = 0; k < n; ++k) {
     for (int b = first_base[k]; b < first_base[k] + slots_[k].bases; ++b) {

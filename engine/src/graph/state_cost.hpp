@@ -32,7 +32,15 @@ class StateCost final : public ceres::CostFunction, public TangentCost {
     double alpha = 0.0;  ///< weight of the second base state
   };
 
-  StateCost(std::shared_ptr<const StateResidual> residual, std::vector<Slot> slots);
+  /// A variable block after the states' (kestrel/variable.hpp).
+  struct VariableSlot {
+    int ambient = 0;        ///< values: a vector's dim, 4 for a rotation's quaternion
+    bool rotation = false;  ///< tangent 3 through the right perturbation
+  };
+
+  /// `variables`: one per residual.VariableIds() entry (a VariableResidual's), in order.
+  StateCost(std::shared_ptr<const StateResidual> residual, std::vector<Slot> slots,
+            std::vector<VariableSlot> variables = {});
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -52,6 +60,7 @@ class StateCost final : public ceres::CostFunction, public TangentCost {
 
   std::shared_ptr<const StateResidual> residual_;
   std::vector<Slot> slots_;
+  std::vector<VariableSlot> variables_;
 };
 
 }  // namespace kestrel

@@ -16,6 +16,13 @@
 #include "io/trajectory_archive.hpp"
 
 namespace kestrel {
+namespace {
+std::string FormatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+}  // namespace
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -247,6 +254,42 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
   if (rep.health) summary["health"] = HealthJson(*rep.health);
   summary["stopped_early"] = rep.stopped_early;
   if (!rep.covariance_error.empty()) summary["covariance_error"] = rep.covariance_error;
+  if (!rep.variables.empty()) {
+    std::string csv = "name,kind,component,value,sigma,initial\n";
+    for (const auto& v : rep.variables) {
+      json jv = {{"kind", VariableKindName(v.info.kind)}, {"fixed", v.info.fixed}, {"value", v.value},
+                 {"initial", v.initial}};
+      jv["sigma"] = v.sigma.empty() ? json(nullptr) : json(v.sigma);
+      std::vector<std::string> names;
+      std::vector<double> values, sigmas, initial;
+      if (v.info.kind == VariableKind::kRotation) {
+        // Reported as roll, pitch, yaw (deg); sigma per axis of the right perturbation (deg).
+        auto rpy = [](const std::vector<double>& q) {
+          const Eigen::Vector3d a = so3::RollPitchYaw(Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix());
+          return std::vector<double>{a.x() * 180 / M_PI, a.y() * 180 / M_PI, a.z() * 180 / M_PI};
+        };
+        values = rpy(v.value);
+        initial = rpy(v.initial);
+        for (double sg : v.sigma) sigmas.push_back(sg * 180 / M_PI);
+        names = {"roll_deg", "pitch_deg", "yaw_deg"};
+        jv["rpy_deg"] = values;
+        jv["sigma_deg"] = sigmas.empty() ? json(nullptr) : json(sigmas);
+        jv.erase("sigma");
+      } else {
+        values = v.value;
+        initial = v.initial;
+        sigmas = v.sigma;
+        for (int i = 0; i < v.info.dim; ++i) names.push_back(std::to_string(i));
+      }
+      for (std::size_t i = 0; i < names.size(); ++i)
+        csv += v.info.name + "," + VariableKindName(v.info.kind) + "," + names[i] + "," + FormatNumber(values[i]) + "," +
+               (i < sigmas.size() ? FormatNumber(sigmas[i]) : std::string()) + "," + FormatNumber(initial[i]) + "\n";
+      summary["variables"][v.info.name] = jv;
+    }
+    const std::string path = (fs::path(dir) / "variables.csv").string();
+    WriteFileAtomically(path, csv);
+    written.push_back(path);
+  }
   summary["wall_time_s"] = rep.wall_seconds;
   summary["read_time_s"] = rep.read_seconds;
   if (p.outputs.Bool("summary")) {

@@ -141,6 +141,7 @@ json Root(const PluginRegistry& registry, bool strict) {
                                                                               "compared with (precision, recall)"}}}},
                                           strict)}}},
         {"frames", {{"type", "object"}, {"additionalProperties", ParamsJsonSchema(FrameTree::EntrySchema(), strict)}}},
+        {"variables", {{"type", "object"}, {"additionalProperties", ParamsJsonSchema(VariableSchema(), strict)}}},
         {"bodies", {{"type", "object"}, {"additionalProperties", body}}},
         {"estimator", ParamsJsonSchema(EstimatorSchema(), strict)},
         {"factors", {{"type", "object"},

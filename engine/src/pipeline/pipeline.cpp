@@ -426,7 +426,7 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
   p.tree = tree;
   DiagnosticSink sink;
   const std::vector<std::string> top = {"kestrel", "name", "description", "plugin_paths", "data",
-                                        "frame", "frames", "streams", "bodies", "estimator", "factors", "outputs"};
+                                        "frame", "frames", "streams", "variables", "bodies", "estimator", "factors", "outputs"};
   config::CheckKeys(tree, top, "", sink);
 
   const Node* ver = tree.Find("kestrel");
@@ -498,6 +498,8 @@ Pipeline ParsePipeline(const Node& tree, const std::string& file, const PluginRe
       }
     }
   }
+
+  p.variables = ParseVariables(tree.Find("variables"), sink);
 
   const Node* bodies = tree.Find("bodies");
   if (!bodies || !bodies->IsMap() || bodies->entries.empty()) {

@@ -11,6 +11,7 @@
 #include "kestrel/params.hpp"
 #include "kestrel/sensor_frame.hpp"
 #include "pipeline/frames.hpp"
+#include "pipeline/variables.hpp"
 #include "plugins/plugin_registry.hpp"
 
 namespace kestrel {
@@ -85,6 +86,7 @@ struct Pipeline {
   std::vector<std::string> plugin_paths;  ///< absolute
   PluginSection data;
   std::vector<StreamConfig> streams;  ///< in file order
+  std::vector<VariableDecl> variables;  ///< `variables:`, in file order
   std::string frame = "enu";
   std::vector<BodyConfig> bodies;
   FrameTree frames;  ///< the `frames:` section

@@ -104,18 +104,60 @@ double Uniform(std::mt19937& gen, double lo, double hi) {
 
 }  // namespace
 
-JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<NavState>& states,
-                             double tolerance, double step) {
+namespace {
+
+/// The residual at states and variables (values as ambient arrays), with the
+/// Jacobians wanted: the VariableResidual's Evaluate when there are variables.
+bool EvaluateAt(const StateResidual& residual, const std::vector<const NavState*>& states,
+                const std::vector<std::vector<double>>& variables, double* r, double* const* J_states,
+                double* const* J_variables) {
+  if (variables.empty()) return residual.Evaluate(states.data(), r, J_states);
+  std::vector<const double*> v;
+  for (const auto& x : variables) v.push_back(x.data());
+  return static_cast<const VariableResidual&>(residual).Evaluate(states.data(), v.data(), r, J_states, J_variables);
+}
+
+/// variable [+] h e_d: a vector's component d, or a rotation's right perturbation.
+std::vector<double> PlusVariable(const TestVariable& v, int d, double h) {
+  std::vector<double> out = v.value;
+  if (v.kind == VariableKind::kRotation) {
+    const Eigen::Quaterniond q(v.value[3], v.value[0], v.value[1], v.value[2]);
+    Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+    delta(d) = h;
+    const Eigen::Quaterniond p = q * so3::ExpQ(delta);
+    out = {p.x(), p.y(), p.z(), p.w()};
+  } else {
+    out[static_cast<std::size_t>(d)] += h;
+  }
+  return out;
+}
+
+JacobianCheck Check(const StateResidual& residual, const std::vector<NavState>& states,
+                    const std::vector<TestVariable>& variables, double tolerance, double step) {
   JacobianCheck out;
   std::ostringstream os;
   const int n = residual.NumStates();
   const int m = residual.Dimension();
+  const int nv = static_cast<int>(variables.size());
   constexpr int kD = NavState::kTangentDim;
   if (static_cast<int>(states.size()) != n) {
     out.max_relative_error = std::numeric_limits<double>::infinity();
     out.report = "CheckJacobians: the residual takes " + std::to_string(n) + " states, " +
                  std::to_string(states.size()) + " were given";
     return out;
+  }
+  if (nv != static_cast<int>(residual.VariableIds().size()) ||
+      (nv > 0 && !dynamic_cast<const VariableResidual*>(&residual))) {
+    out.max_relative_error = std::numeric_limits<double>::infinity();
+    out.report = "CheckJacobians: the residual takes " + std::to_string(residual.VariableIds().size()) +
+                 " variables (a VariableResidual's), " + std::to_string(nv) + " were given";
+    return out;
+  }
+  std::vector<std::vector<double>> values;
+  std::vector<int> dims;
+  for (const auto& v : variables) {
+    values.push_back(v.value);
+    dims.push_back(v.kind == VariableKind::kRotation ? 3 : static_cast<int>(v.value.size()));
   }
 
   std::vector<const NavState*> ptrs(n);
@@ -125,17 +167,21 @@ JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<Na
   std::vector<RowMatrix> analytic(n, RowMatrix::Constant(m, kD, std::nan("")));
   std::vector<double*> jac(n);
   for (int k = 0; k < n; ++k) jac[k] = analytic[k].data();
-  if (!residual.Evaluate(ptrs.data(), r0.data(), jac.data())) {
+  std::vector<RowMatrix> analytic_v;
+  std::vector<double*> jac_v;
+  for (int k = 0; k < nv; ++k) analytic_v.push_back(RowMatrix::Constant(m, dims[k], std::nan("")));
+  for (int k = 0; k < nv; ++k) jac_v.push_back(analytic_v[k].data());
+  if (!EvaluateAt(residual, ptrs, values, r0.data(), jac.data(), jac_v.data())) {
     out.max_relative_error = std::numeric_limits<double>::infinity();
     out.report = "CheckJacobians: Evaluate returned false at the given states";
     return out;
   }
   // The residual alone (no Jacobians) must agree with the one computed with them.
   Eigen::VectorXd r_plain(m);
-  const bool plain_ok = residual.Evaluate(ptrs.data(), r_plain.data(), nullptr);
+  const bool plain_ok = EvaluateAt(residual, ptrs, values, r_plain.data(), nullptr, nullptr);
 
-  os << "CheckJacobians (" << m << " residuals, " << n << " states, step " << step << ", tolerance "
-     << tolerance << ")\n";
+  os << "CheckJacobians (" << m << " residuals, " << n << " states, " << nv << " variables, step " << step
+     << ", tolerance " << tolerance << ")\n";
   bool ok = true;
   const double r_scale = std::max(1.0, r0.cwiseAbs().maxCoeff());
   if (!plain_ok || !((r_plain - r0).cwiseAbs().maxCoeff() <= 1e-9 * r_scale)) {
@@ -154,9 +200,9 @@ JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<Na
     for (int d = 0; d < kD; ++d) {
       Eigen::VectorXd rp(m), rm(m);
       perturbed[k] = states[k].Plus(Unit(d, step));
-      eval_ok = residual.Evaluate(pp.data(), rp.data(), nullptr) && eval_ok;
+      eval_ok = EvaluateAt(residual, pp, values, rp.data(), nullptr, nullptr) && eval_ok;
       perturbed[k] = states[k].Plus(Unit(d, -step));
-      eval_ok = residual.Evaluate(pp.data(), rm.data(), nullptr) && eval_ok;
+      eval_ok = EvaluateAt(residual, pp, values, rm.data(), nullptr, nullptr) && eval_ok;
       numeric.col(d) = (rp - rm) / (2.0 * step);
     }
     perturbed[k] = states[k];
@@ -168,11 +214,43 @@ JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<Na
     ReportBlock(os, "state " + std::to_string(k), e, analytic[k], numeric, tolerance);
     if (!(e.relative <= worst)) worst = e.relative;
   }
+  for (int k = 0; k < nv; ++k) {
+    RowMatrix numeric(m, dims[k]);
+    std::vector<std::vector<double>> perturbed = values;
+    bool eval_ok = true;
+    for (int d = 0; d < dims[k]; ++d) {
+      Eigen::VectorXd rp(m), rm(m);
+      perturbed[k] = PlusVariable(variables[k], d, step);
+      eval_ok = EvaluateAt(residual, ptrs, perturbed, rp.data(), nullptr, nullptr) && eval_ok;
+      perturbed[k] = PlusVariable(variables[k], d, -step);
+      eval_ok = EvaluateAt(residual, ptrs, perturbed, rm.data(), nullptr, nullptr) && eval_ok;
+      numeric.col(d) = (rp - rm) / (2.0 * step);
+    }
+    BlockError e = Compare(analytic_v[k], numeric);
+    if (!eval_ok) {
+      os << "  variable " << k << ": Evaluate returned false at a perturbed value  <-- FAILS\n";
+      e.relative = std::numeric_limits<double>::infinity();
+    }
+    ReportBlock(os, "variable " + std::to_string(k), e, analytic_v[k], numeric, tolerance);
+    if (!(e.relative <= worst)) worst = e.relative;
+  }
   out.max_relative_error = worst;
   out.ok = ok && worst <= tolerance;
   os << (out.ok ? "  ok" : "  NOT ok") << '\n';
   out.report = os.str();
   return out;
+}
+
+}  // namespace
+
+JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<NavState>& states,
+                             double tolerance, double step) {
+  return Check(residual, states, {}, tolerance, step);
+}
+
+JacobianCheck CheckJacobians(const VariableResidual& residual, const std::vector<NavState>& states,
+                             const std::vector<TestVariable>& variables, double tolerance, double step) {
+  return Check(residual, states, variables, tolerance, step);
 }
 
 JacobianCheck CheckPredictorJacobian(const StatePredictor& predictor, const NavState& x_a,

@@ -12,6 +12,7 @@
 #include "kestrel/motion_model.hpp"
 #include "kestrel/nav_state.hpp"
 #include "kestrel/state_residual.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel::testing {
 
@@ -27,6 +28,20 @@ struct JacobianCheck {
 /// the residual) against central differences with step `step`.
 JacobianCheck CheckJacobians(const StateResidual& residual, const std::vector<NavState>& states,
                              double tolerance = 1e-6, double step = 1e-6);
+
+/// A variable's value for CheckJacobians: a vector's values, or a rotation's
+/// unit quaternion x y z w.
+struct TestVariable {
+  VariableKind kind = VariableKind::kVector;
+  std::vector<double> value;
+};
+
+/// The same for a residual on states and variables (VariableResidual): its state
+/// Jacobians, and each variable's against central differences on the variable's
+/// tangent space (a vector's values; a rotation's right perturbation q * Exp(d)).
+JacobianCheck CheckJacobians(const VariableResidual& residual, const std::vector<NavState>& states,
+                             const std::vector<TestVariable>& variables, double tolerance = 1e-6,
+                             double step = 1e-6);
 
 /// Checks a predictor's 15 x 15 Jacobian at x_a.
 JacobianCheck CheckPredictorJacobian(const StatePredictor& predictor, const NavState& x_a,
