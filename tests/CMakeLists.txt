@@ -148,6 +148,7 @@ kestrel_test(e2e_tests
   e2e/gnss_test.cpp
   e2e/streams_test.cpp
   e2e/start_and_truth_test.cpp
+  e2e/variables_test.cpp
   LIBS nlohmann_json::nlohmann_json ${GEOGRAPHICLIB_LIBRARY}
   INCLUDES ${GEOGRAPHICLIB_INCLUDE_DIR})
 

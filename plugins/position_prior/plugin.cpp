@@ -16,6 +16,11 @@ class PositionPrior final : public kestrel::FactorPlugin {
     if (bodies_.size() == 1 && in_b_frame_)
       s.params.Fail("frame", "frame: body_b needs between: [a, b]; with body: the measurement is in the world frame");
     if (auto sigma = kestrel::ConfiguredSigma(s.params, "sigma", "m")) sigma_ = *sigma;
+    if (s.params.Has("time_offset")) {
+      if (bodies_.size() != 1)
+        s.params.Fail("time_offset", "a time offset goes with an absolute position (body:), not between: [a, b]");
+      time_offset_ = s.Variable("time_offset", kestrel::VariableKind::kVector, 1).id;
+    }
     if (s.sensor_frame) {
       if (s.sensor_frame->body != 0)
         s.params.Fail("lever_arm", "sensor_frame '" + s.sensor_frame->name + "' is fixed in body '" +
@@ -42,6 +47,11 @@ class PositionPrior final : public kestrel::FactorPlugin {
       // A pose's 6x6 covariance: its position block.
       r->SetSqrtInformation(kestrel::SqrtInformation(C.rows() == 6 ? Eigen::MatrixXd(C.topLeftCorner(3, 3)) : C, 3, m.origin));
     }
+    if (time_offset_ >= 0) {
+      ctx.AddAt(m.stamp, bodies_,
+                std::make_unique<kestrel::position_prior::TimeOffsetPositionResidual>(std::move(*r), time_offset_), &m);
+      return;
+    }
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
   }
 
@@ -50,12 +60,13 @@ class PositionPrior final : public kestrel::FactorPlugin {
   Eigen::Vector3d sigma_ = Eigen::Vector3d::Ones(), lever_arm_;
   bool in_b_frame_;
   bool from_message_;
+  int time_offset_ = -1;  ///< a time-offset variable, or -1
 };
 
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "position_prior";
-  d.version = "1.2.0";
+  d.version = "1.3.0";
   d.role = kestrel::PluginRole::kFactor;
   d.summary =
       "position of a point on a body: in the world frame (body:; the study's LiDAR 'GPS factor'), or "
@@ -75,7 +86,14 @@ kestrel::PluginDescriptor Describe() {
 a message without one is skipped and counted). The measured point is given by `lever_arm` or,
 equivalently, by the instance's `sensor_frame:` (its translation in the first body's frame,
 e.g. a GNSS antenna declared under `frames:`). Measurements of type `pose` use their position part. Each measurement is applied at its
-own stamp (exact association) unless the instance sets `association: nearest`.)";
+own stamp (exact association) unless the instance sets `association: nearest`.
+
+**Clock offset.** `time_offset: <variable>` names a `variables:` entry (type vector, dim 1,
+seconds): the sensor's clock is that much behind the IMU's, so a position stamped t was
+measured at t + dt. To first order, `r = (p + R * lever_arm + v * dt - z) / sigma`, with the
+body's velocity at the stamp (the rotation rate's share of a lever arm's motion is neglected):
+good for offsets of tens of milliseconds; `time_offset_s` on the topic applies a known one
+exactly. Absolute positions only.)";
   d.schema.Vector("sigma", 3, "m", "standard deviation per axis (x, y, z of the measurement frame), or one for all")
       .Broadcast()
       .Min(0, false)
@@ -86,6 +104,8 @@ own stamp (exact association) unless the instance sets `association: nearest`.)"
   d.schema.Enum("frame", {"world", "body_b"},
                 "relative mode: the measurement is a - b in the world frame, or in body b's frame")
       .Default("world");
+  d.schema.String("time_offset", "a vector variable of dim 1 (variables:, s): the sensor's clock offset behind the "
+                  "IMU's, estimated").Optional();
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<PositionPrior>(s); };
   return d;
 }

@@ -48,4 +48,23 @@ bool PositionResidual::Evaluate(const NavState* const* x, double* residual, doub
   return true;
 }
 
+bool TimeOffsetPositionResidual::Evaluate(const NavState* const* states, const double* const* variables,
+                                          double* residual, double* const* jacobians,
+                                          double* const* variable_jacobians) const {
+  if (!position_.Evaluate(states, residual, jacobians)) return false;
+  const double dt = variables[0][0];
+  const Eigen::Matrix3d& W = position_.SqrtInformation();
+  Eigen::Map<Eigen::Vector3d> r(residual);
+  r += W * states[0]->v_W * dt;
+  if (jacobians && jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 3, NavState::kTangentDim, Eigen::RowMajor>> J(jacobians[0]);
+    J.block<3, 3>(0, NavState::kV) += W * dt;
+  }
+  if (variable_jacobians && variable_jacobians[0]) {
+    Eigen::Map<Eigen::Vector3d> J_dt(variable_jacobians[0]);
+    J_dt = W * states[0]->v_W;
+  }
+  return true;
+}
+
 }  // namespace kestrel::position_prior

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "kestrel/state_residual.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel::position_prior {
 
@@ -23,6 +24,7 @@ class PositionResidual final : public StateResidual {
                                    const Eigen::Vector3d& sigma, bool in_b_frame);
   /// Whitens by a full square-root information W (W^T W = C^-1) instead of 1/sigma.
   void SetSqrtInformation(const Eigen::Matrix3d& W) { W_ = W; }
+  const Eigen::Matrix3d& SqrtInformation() const { return W_; }
   int Dimension() const override { return 3; }
   int NumStates() const override { return relative_ ? 2 : 1; }
   bool Evaluate(const NavState* const* states, double* residual,
@@ -32,6 +34,23 @@ class PositionResidual final : public StateResidual {
   Eigen::Vector3d z_, l_B_;
   Eigen::Matrix3d W_;
   bool relative_ = false, in_b_frame_ = false;
+};
+
+/// An absolute position measured at an unknown time offset dt (a vector variable of
+/// dim 1, s) from its stamp: the sensor's clock is dt behind the IMU's. To first
+/// order in dt, r = W (p + R l + v dt - z): the point moves with the body's velocity
+/// (its rotation rate's share of a lever arm's motion is neglected).
+class TimeOffsetPositionResidual final : public VariableResidual {
+ public:
+  TimeOffsetPositionResidual(PositionResidual position, int offset_variable)
+      : VariableResidual({offset_variable}), position_(std::move(position)) {}
+  int Dimension() const override { return 3; }
+  int NumStates() const override { return 1; }
+  bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                double* const* jacobians, double* const* variable_jacobians) const override;
+
+ private:
+  PositionResidual position_;
 };
 
 }  // namespace kestrel::position_prior

@@ -28,6 +28,29 @@ TEST(PositionResidual, JacobiansMatchNumeric) {
   }
 }
 
+// Issue 11: a clock offset as a variable, r = W (p + R l + v dt - z).
+TEST(TimeOffsetPositionResidual, MovesThePointWithTheVelocityAndJacobiansMatchNumeric) {
+  NavState x;
+  x.p_W = Eigen::Vector3d(1, 2, 3);
+  x.v_W = Eigen::Vector3d(2, 0, -1);
+  TimeOffsetPositionResidual r(PositionResidual(Eigen::Vector3d(1.1, 2, 2.95), Eigen::Vector3d::Zero(),
+                                                Eigen::Vector3d::Constant(0.1)),
+                               0);
+  const NavState* xs[] = {&x};
+  const double dt = 0.05;
+  const double* vs[] = {&dt};
+  Eigen::Vector3d res;
+  ASSERT_TRUE(r.Evaluate(xs, vs, res.data(), nullptr, nullptr));
+  EXPECT_NEAR(res.norm(), 0.0, 1e-12);  // 50 ms at (2, 0, -1) m/s
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    TimeOffsetPositionResidual t(PositionResidual(Eigen::Vector3d(0.5, -1, 2), Eigen::Vector3d(0.2, -0.1, 0.3),
+                                                  Eigen::Vector3d(0.1, 0.2, 0.3)),
+                                 2);
+    auto c = testing::CheckJacobians(t, {testing::RandomState(seed)}, {{VariableKind::kVector, {0.01 * seed}}});
+    EXPECT_TRUE(c.ok) << c.report;
+  }
+}
+
 TEST(PositionResidual, AloneRecoversThePositionAndRelativeModeTheOffset) {
   NavState x0;
   x0.p_W = Eigen::Vector3d(5, -3, 1);
