@@ -267,6 +267,11 @@ TEST_F(RobustLoss, RangeBiasesAreEstimatedAsVariables) {
                             dir_->File("biased") + " --set estimator.type=fixed_lag --set estimator.window_s=3 -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   auto f = nlohmann::json::parse(test::ReadText(out + "/summary.json"));
+  // The variables' priors stand for the whole run without holding the graph's memory:
+  // factors still retire as the window moves.
+  const long peak = f["estimator"]["graph"]["peak_factors"], total = f["total_factors"];
+  RecordProperty("fixed_lag_peak_factors", std::to_string(peak));
+  EXPECT_LT(peak, total / 4) << "peak " << peak << " of " << total;
   for (int k = 0; k < 4; ++k) {
     const double value = f["variables"]["bias_a" + std::to_string(k)]["value"][0];
     EXPECT_NEAR(value, kBias[k], 0.1) << "fixed-lag bias_a" << k;

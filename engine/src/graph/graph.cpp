@@ -55,7 +55,10 @@ void Graph::RetireStates(int body, std::size_t end) {
 }
 
 void Graph::RetireFactors(std::size_t end) {
-  while (!factors_.empty() && first_factor_ < end && !factors_.front().cost) {
+  while (!factors_.empty() && first_factor_ < end) {
+    GraphFactor& f = factors_.front();
+    if (f.cost && !f.states.empty()) break;  // still in use
+    if (f.cost) standing_.emplace(first_factor_, std::move(f));
     factors_.pop_front();
     ++first_factor_;
   }

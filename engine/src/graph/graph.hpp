@@ -12,6 +12,7 @@
 
 #include <array>
 #include <deque>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -88,15 +89,19 @@ class Graph {
   /// The factors still in the graph, oldest first: factor(FirstFactor()) ...
   std::deque<GraphFactor>& factors() { return factors_; }
   const std::deque<GraphFactor>& factors() const { return factors_; }
-  /// Factor by index (FirstFactor() <= i < NumFactors()).
-  GraphFactor& factor(std::size_t i) { return factors_.at(i - first_factor_); }
+  /// Factor by index (FirstFactor() <= i < NumFactors(), or a standing factor below).
+  GraphFactor& factor(std::size_t i) { return i < first_factor_ ? standing_.at(i) : factors_.at(i - first_factor_); }
   /// Index of the oldest factor still in the graph.
   std::size_t FirstFactor() const { return first_factor_; }
   /// Factors created so far (the index the next one gets).
   std::size_t NumFactors() const { return first_factor_ + factors_.size(); }
   /// The oldest factors leave, as long as they were released (no cost) and
-  /// their index is below `end`.
+  /// their index is below `end`. A factor on variables alone (no state: a
+  /// variable's prior) stands for the whole run: it moves aside (standing(),
+  /// still reachable by factor(i)) instead of holding the others back.
   void RetireFactors(std::size_t end);
+  /// Factors on variables alone that RetireFactors moved out of factors(), by index.
+  std::map<std::size_t, GraphFactor>& standing() { return standing_; }
 
   /// The parameter blocks of a factor, five per base state, then one per variable.
   std::vector<double*> ParameterBlocks(const GraphFactor& f);
@@ -110,6 +115,7 @@ class Graph {
   std::vector<Body> bodies_;
   std::deque<GraphVariable> variables_;  ///< stable addresses
   std::deque<GraphFactor> factors_;
+  std::map<std::size_t, GraphFactor> standing_;
   std::size_t first_factor_ = 0;
 };
 
