@@ -11,7 +11,7 @@ TEST(Cli, PluginsListsEveryPluginWithFileVersionRoleAndParameters) {
   auto r = test::RunCommand(std::string(KESTREL_BIN) + " plugins");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* s : {"csv  version 1.0.0  role data_source", "imu_preintegration  version",
-                        "role motion_model", "position_prior  version 1.2.0  role factor",
+                        "role motion_model", "position_prior  version 1.3.0  role factor",
                         "position_prior.so", "sigma  vector[3] or number  [m]  optional  > 0",
                         "lever_arm  vector[3]  [m]  default [0, 0, 0]"})
     EXPECT_NE(r.output.find(s), std::string::npos) << "missing: " << s << "\n" << r.output;
