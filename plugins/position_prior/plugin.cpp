@@ -16,6 +16,13 @@ class PositionPrior final : public kestrel::FactorPlugin {
     if (bodies_.size() == 1 && in_b_frame_)
       s.params.Fail("frame", "frame: body_b needs between: [a, b]; with body: the measurement is in the world frame");
     if (auto sigma = kestrel::ConfiguredSigma(s.params, "sigma", "m")) sigma_ = *sigma;
+    if (s.params.Has("lever_arm_from")) {
+      if (s.params.Has("time_offset"))
+        s.params.Fail("lever_arm_from", "give lever_arm_from or time_offset, not both (one variable per instance)");
+      if (s.sensor_frame || lever_arm_.squaredNorm() > 0)
+        s.params.Fail("lever_arm_from", "the lever arm is the variable's: give no lever_arm or sensor_frame as well");
+      lever_arm_variable_ = s.Variable("lever_arm_from", kestrel::VariableKind::kVector, 3).id;
+    }
     if (s.params.Has("time_offset")) {
       if (bodies_.size() != 1)
         s.params.Fail("time_offset", "a time offset goes with an absolute position (body:), not between: [a, b]");
@@ -47,6 +54,12 @@ class PositionPrior final : public kestrel::FactorPlugin {
       // A pose's 6x6 covariance: its position block.
       r->SetSqrtInformation(kestrel::SqrtInformation(C.rows() == 6 ? Eigen::MatrixXd(C.topLeftCorner(3, 3)) : C, 3, m.origin));
     }
+    if (lever_arm_variable_ >= 0) {
+      ctx.AddAt(m.stamp, bodies_,
+                std::make_unique<kestrel::position_prior::LeverArmPositionResidual>(std::move(*r), lever_arm_variable_),
+                &m);
+      return;
+    }
     if (time_offset_ >= 0) {
       ctx.AddAt(m.stamp, bodies_,
                 std::make_unique<kestrel::position_prior::TimeOffsetPositionResidual>(std::move(*r), time_offset_), &m);
@@ -61,6 +74,7 @@ class PositionPrior final : public kestrel::FactorPlugin {
   bool in_b_frame_;
   bool from_message_;
   int time_offset_ = -1;  ///< a time-offset variable, or -1
+  int lever_arm_variable_ = -1;  ///< a lever-arm variable, or -1
 };
 
 kestrel::PluginDescriptor Describe() {
@@ -93,7 +107,12 @@ seconds): the sensor's clock is that much behind the IMU's, so a position stampe
 measured at t + dt. To first order, `r = (p + R * lever_arm + v * dt - z) / sigma`, with the
 body's velocity at the stamp (the rotation rate's share of a lever arm's motion is neglected):
 good for offsets of tens of milliseconds; `time_offset_s` on the topic applies a known one
-exactly. Absolute positions only.)";
+exactly. Absolute positions only.
+
+**Unknown lever arm.** `lever_arm_from: <variable>` names a `variables:` entry (type vector,
+dim 3, m, in the first body's frame) that is the measured point's lever arm, estimated:
+a GNSS antenna or a LiDAR target whose mounting was not measured. Give its nominal value
+as the variable's `initial` and its uncertainty as its prior.)";
   d.schema.Vector("sigma", 3, "m", "standard deviation per axis (x, y, z of the measurement frame), or one for all")
       .Broadcast()
       .Min(0, false)
@@ -104,6 +123,8 @@ exactly. Absolute positions only.)";
   d.schema.Enum("frame", {"world", "body_b"},
                 "relative mode: the measurement is a - b in the world frame, or in body b's frame")
       .Default("world");
+  d.schema.String("lever_arm_from", "a vector variable of dim 3 (variables:, m): the measured point's lever arm in "
+                  "the first body's frame, estimated (instead of lever_arm)").Optional();
   d.schema.String("time_offset", "a vector variable of dim 1 (variables:, s): the sensor's clock offset behind the "
                   "IMU's, estimated").Optional();
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<PositionPrior>(s); };

@@ -67,4 +67,21 @@ bool TimeOffsetPositionResidual::Evaluate(const NavState* const* states, const d
   return true;
 }
 
+Eigen::Matrix3d PositionResidual::LeverArmJacobian(const NavState* const* x) const {
+  const Eigen::Matrix3d F = relative_ && in_b_frame_ ? Eigen::Matrix3d(x[1]->R_WB().transpose()) : Eigen::Matrix3d::Identity();
+  return W_ * F * x[0]->R_WB();
+}
+
+bool LeverArmPositionResidual::Evaluate(const NavState* const* states, const double* const* variables,
+                                        double* residual, double* const* jacobians,
+                                        double* const* variable_jacobians) const {
+  const PositionResidual at = position_.WithLeverArm(Eigen::Map<const Eigen::Vector3d>(variables[0]));
+  if (!at.Evaluate(states, residual, jacobians)) return false;
+  if (variable_jacobians && variable_jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> J(variable_jacobians[0]);
+    J = at.LeverArmJacobian(states);
+  }
+  return true;
+}
+
 }  // namespace kestrel::position_prior

@@ -25,6 +25,14 @@ class PositionResidual final : public StateResidual {
   /// Whitens by a full square-root information W (W^T W = C^-1) instead of 1/sigma.
   void SetSqrtInformation(const Eigen::Matrix3d& W) { W_ = W; }
   const Eigen::Matrix3d& SqrtInformation() const { return W_; }
+  /// The same measurement of another point (lever arm l_B) of the first body.
+  PositionResidual WithLeverArm(const Eigen::Vector3d& l_B) const {
+    PositionResidual r = *this;
+    r.l_B_ = l_B;
+    return r;
+  }
+  /// d r / d l_B (3 x 3) at the states: W F R_a.
+  Eigen::Matrix3d LeverArmJacobian(const NavState* const* states) const;
   int Dimension() const override { return 3; }
   int NumStates() const override { return relative_ ? 2 : 1; }
   bool Evaluate(const NavState* const* states, double* residual,
@@ -46,6 +54,22 @@ class TimeOffsetPositionResidual final : public VariableResidual {
       : VariableResidual({offset_variable}), position_(std::move(position)) {}
   int Dimension() const override { return 3; }
   int NumStates() const override { return 1; }
+  bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                double* const* jacobians, double* const* variable_jacobians) const override;
+
+ private:
+  PositionResidual position_;
+};
+
+/// A position of a point whose lever arm l_B is a variable (a vector of dim 3, m,
+/// in the first body's frame): the residual of PositionResidual at l_B, with
+/// d r / d l_B = W F R_a.
+class LeverArmPositionResidual final : public VariableResidual {
+ public:
+  LeverArmPositionResidual(PositionResidual position, int lever_arm_variable)
+      : VariableResidual({lever_arm_variable}), position_(std::move(position)) {}
+  int Dimension() const override { return 3; }
+  int NumStates() const override { return position_.NumStates(); }
   bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
                 double* const* jacobians, double* const* variable_jacobians) const override;
 

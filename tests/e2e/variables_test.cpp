@@ -2,7 +2,10 @@
 // clock offset, estimated, on the figure-of-eight at about 2 m/s.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -56,6 +59,47 @@ TEST_F(Variables, APositionSensorsClockOffsetIsEstimated) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("factors.position.time_offset: variable 'fix_clock' is a rotation; this parameter takes a "
                           "vector of dim 1"), std::string::npos) << r.output;
+}
+
+// Fixes of a point 0.6 m from the body's origin (an antenna whose mounting was not
+// measured), made from the truth poses at 10 Hz with 2 cm noise: ignoring the lever arm
+// biases the track; estimating it recovers the mounting within 3 sigma.
+TEST_F(Variables, AnUnknownLeverArmIsEstimated) {
+  const Eigen::Vector3d lever(0.3, -0.2, 0.5);
+  std::istringstream truth(test::ReadText(dir_->File("data/truth.csv")));
+  std::string line, csv = "t,x,y,z\n";
+  std::getline(truth, line);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (int row = 0; std::getline(truth, line); ++row) {
+    if (row % 10 != 5) continue;  // 10 Hz, between the states
+    std::stringstream ls(line);
+    std::string stamp, c;
+    std::getline(ls, stamp, ',');
+    std::vector<double> v;
+    while (std::getline(ls, c, ',')) v.push_back(std::stod(c));
+    const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+    const Eigen::Vector3d p = Eigen::Vector3d(v[0], v[1], v[2]) + q * lever;
+    csv += stamp + "," + std::to_string(p.x() + noise(rng)) + "," + std::to_string(p.y() + noise(rng)) + "," +
+           std::to_string(p.z() + noise(rng)) + "\n";
+  }
+  test::WriteText(dir_->File("data/antenna.csv"), csv);
+  const std::string antenna = "--set data.topics./uav/position.file=antenna.csv --set factors.position.sigma=0.02";
+  const double ignored = Rms(Run(antenna, "lever_ignored"));
+  const auto s = Run(antenna + " --set 'variables.antenna={type: vector, dim: 3, prior: {sigma: 1.0}}'"
+                               " --set factors.position.lever_arm_from=antenna",
+                     "lever_estimated");
+  RecordProperty("ignored_rms_m", std::to_string(ignored));
+  RecordProperty("estimated_rms_m", std::to_string(Rms(s)));
+  const auto& v = s["variables"]["antenna"];
+  for (int k = 0; k < 3; ++k) {
+    const double value = v["value"][k], sigma = v["sigma"][k];
+    RecordProperty("lever_" + std::to_string(k), std::to_string(value) + " +- " + std::to_string(sigma));
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(sigma, 0.05);
+    EXPECT_LT(std::abs(value - lever[k]), 3 * sigma) << "axis " << k << ": " << value << " +- " << sigma;
+  }
+  EXPECT_LT(Rms(s), 0.5 * ignored);
 }
 
 }  // namespace

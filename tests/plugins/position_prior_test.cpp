@@ -51,6 +51,24 @@ TEST(TimeOffsetPositionResidual, MovesThePointWithTheVelocityAndJacobiansMatchNu
   }
 }
 
+// Issue 11: the measured point's lever arm as a variable.
+TEST(LeverArmPositionResidual, JacobiansMatchNumericAbsoluteAndRelative) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    LeverArmPositionResidual absolute(
+        PositionResidual(Eigen::Vector3d(0.5, -1, 2), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.1, 0.2, 0.3)), 1);
+    auto a = testing::CheckJacobians(absolute, {testing::RandomState(seed)},
+                                     {{VariableKind::kVector, {0.3, -0.2, 0.1 * seed}}});
+    EXPECT_TRUE(a.ok) << a.report;
+    LeverArmPositionResidual relative(
+        PositionResidual::Relative(Eigen::Vector3d(1, 2, -0.5), Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.1),
+                                   true),
+        0);
+    auto b = testing::CheckJacobians(relative, {testing::RandomState(seed), testing::RandomState(seed + 50)},
+                                     {{VariableKind::kVector, {-0.1, 0.4, 0.2}}});
+    EXPECT_TRUE(b.ok) << b.report;
+  }
+}
+
 TEST(PositionResidual, AloneRecoversThePositionAndRelativeModeTheOffset) {
   NavState x0;
   x0.p_W = Eigen::Vector3d(5, -3, 1);
