@@ -57,7 +57,7 @@ class UwbRange final : public kestrel::FactorPlugin {
     }
     std::unique_ptr<kestrel::StateResidual> r;
     if (bias >= 0)
-      r = std::make_unique<BiasedRangeResidual>(std::move(*range), sigma_, bias);
+      r = std::make_unique<BiasedRangeResidual>(std::move(*range), bias);
     else
       r = std::move(range);
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);

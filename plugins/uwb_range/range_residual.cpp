@@ -49,8 +49,8 @@ bool RangeResidual::Evaluate(const NavState* const* x, double* residual, double*
 bool BiasedRangeResidual::Evaluate(const NavState* const* states, const double* const* variables, double* residual,
                                    double* const* jacobians, double* const* variable_jacobians) const {
   if (!range_.Evaluate(states, residual, jacobians)) return false;
-  residual[0] += variables[0][0] * inv_sigma_;
-  if (variable_jacobians && variable_jacobians[0]) variable_jacobians[0][0] = inv_sigma_;
+  residual[0] += variables[0][0] * range_.inv_sigma();
+  if (variable_jacobians && variable_jacobians[0]) variable_jacobians[0][0] = range_.inv_sigma();
   return true;
 }
 

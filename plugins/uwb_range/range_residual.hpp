@@ -18,6 +18,7 @@ class RangeResidual final : public StateResidual {
                                 const Eigen::Vector3d& p_anchor);
   int Dimension() const override { return 1; }
   int NumStates() const override { return anchor_ ? 1 : 2; }
+  double inv_sigma() const { return inv_sigma_; }
   bool Evaluate(const NavState* const* states, double* residual,
                 double* const* jacobians) const override;
 
@@ -32,8 +33,8 @@ class RangeResidual final : public StateResidual {
 /// the measured range is the true one plus b, r = (|...| + b - z) / sigma.
 class BiasedRangeResidual final : public VariableResidual {
  public:
-  BiasedRangeResidual(RangeResidual range, double sigma, int bias_variable)
-      : VariableResidual({bias_variable}), range_(std::move(range)), inv_sigma_(1.0 / sigma) {}
+  BiasedRangeResidual(RangeResidual range, int bias_variable)
+      : VariableResidual({bias_variable}), range_(std::move(range)) {}
   int Dimension() const override { return 1; }
   int NumStates() const override { return range_.NumStates(); }
   bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
@@ -41,7 +42,6 @@ class BiasedRangeResidual final : public VariableResidual {
 
  private:
   RangeResidual range_;
-  double inv_sigma_;
 };
 
 }  // namespace kestrel::uwb_range

@@ -25,7 +25,7 @@ TEST(RangeResidual, ValueWithAntennas) {
 TEST(BiasedRangeResidual, AddsTheBiasAndItsJacobiansMatchNumeric) {
   NavState a;
   a.p_W = Eigen::Vector3d(3, 4, 0);
-  BiasedRangeResidual r(RangeResidual::ToAnchor(5.2, 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), 0.1, 0);
+  BiasedRangeResidual r(RangeResidual::ToAnchor(5.2, 0.1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), 0);
   const NavState* xs[] = {&a};
   const double bias = 0.2;
   const double* vs[] = {&bias};
@@ -33,8 +33,7 @@ TEST(BiasedRangeResidual, AddsTheBiasAndItsJacobiansMatchNumeric) {
   ASSERT_TRUE(r.Evaluate(xs, vs, &res, nullptr, nullptr));
   EXPECT_NEAR(res, 0.0, 1e-12);  // 5 m true + 0.2 m bias = 5.2 m measured
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    BiasedRangeResidual between(RangeResidual(4.0, 0.1, Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.3, 0.1, 0.4)),
-                                0.1, 3);
+    BiasedRangeResidual between(RangeResidual(4.0, 0.1, Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.3, 0.1, 0.4)), 3);
     auto c = testing::CheckJacobians(between, {testing::RandomState(seed), testing::RandomState(seed + 100)},
                                      {{VariableKind::kVector, {0.05 * seed}}});
     EXPECT_TRUE(c.ok) << c.report;

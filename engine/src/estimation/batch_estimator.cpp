@@ -1,5 +1,7 @@
 #include "estimation/batch_estimator.hpp"
 
+#include <array>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -89,10 +91,17 @@ void BatchEstimator::Finish(EstimatorHost& host) {
 }
 
 namespace {
-std::vector<std::vector<NavState>> Snapshot(const Graph& g) {
-  std::vector<std::vector<NavState>> x(g.NumBodies());
+/// The estimate of every state and variable, to go back to.
+struct Estimate {
+  std::vector<std::vector<NavState>> states;  ///< per body
+  std::vector<std::array<double, 9>> variables;
+};
+Estimate Snapshot(const Graph& g) {
+  Estimate x;
+  x.states.resize(g.NumBodies());
   for (int b = 0; b < g.NumBodies(); ++b)
-    for (const auto& s : g.States(b)) x[b].push_back(g.Get(s.ref));
+    for (const auto& s : g.States(b)) x.states[b].push_back(g.Get(s.ref));
+  for (int id = 0; id < g.NumVariables(); ++id) x.variables.push_back(g.variable(id).value);
   return x;
 }
 /// Residual dimensions of the factors in the solve minus the estimated parameters.
@@ -102,9 +111,17 @@ long Redundancy(const Graph& g) {
     if (f.cost && !f.rejected) dims += f.cost->num_residuals();
   return dims - g.TangentDimension();
 }
-void Restore(Graph& g, const std::vector<std::vector<NavState>>& x) {
+void Restore(Graph& g, const Estimate& x) {
   for (int b = 0; b < g.NumBodies(); ++b)
-    for (const auto& s : g.States(b)) g.Set(s.ref, x[b][s.ref.index]);
+    for (const auto& s : g.States(b)) g.Set(s.ref, x.states[b][s.ref.index]);
+  for (int id = 0; id < g.NumVariables(); ++id) g.variable(id).value = x.variables[id];
+}
+/// Every variable back to its declared initial value (a start of its own).
+void ResetVariables(Graph& g) {
+  for (int id = 0; id < g.NumVariables(); ++id) {
+    GraphVariable& v = g.variable(id);
+    std::copy(v.initial.begin(), v.initial.end(), v.value.begin());
+  }
 }
 }  // namespace
 
@@ -149,8 +166,9 @@ void BatchEstimator::ChooseStart(EstimatorHost& host) {
     return r;
   };
   const SolveReport a = solve("fixed-lag", 0.0);
-  const auto from_pass = Snapshot(g);
+  const Estimate from_pass = Snapshot(g);
   host.InitialiseFromFirstStates();
+  ResetVariables(g);  // the dead-reckoned start knows nothing the pass found
   host.RefreshPredictors();
   const SolveReport b = solve("dead-reckoned", a.usable && std::isfinite(a.final_cost) ? a.final_cost : 0.0);
   const bool a_ok = a.usable && std::isfinite(a.final_cost);

@@ -74,6 +74,7 @@ void FixedLagSmoother::AddNewFactors(Graph& graph) {
     // gathers in the priors of the states that leave.
     for (int id : f.variables) {
       GraphVariable& v = graph.variable(id);
+      if (variable_blocks_.count(v.value.data())) continue;
       BlockInfo bi;
       bi.data = v.value.data();
       bi.ambient = v.ambient;
