@@ -123,9 +123,11 @@ kestrel_test(imu_preintegration_tests
   imu_preintegration/covariance_monte_carlo_test.cpp
   imu_preintegration/scenario_test.cpp
   imu_preintegration/imu_plausibility_test.cpp
+  imu_preintegration/imu_mounting_test.cpp
   ${PLUGIN_DIR}/imu_preintegration/preintegration.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_factor.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_motion_model.cpp
+  ${PLUGIN_DIR}/imu_preintegration/imu_mounting.cpp
   ${PLUGIN_DIR}/imu_preintegration/imu_plausibility.cpp
   LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "imu_factor.hpp"
+#include "imu_mounting.hpp"
 #include "kestrel/error.hpp"
 
 namespace kestrel::imu {
@@ -58,6 +59,7 @@ ImuMotionModel::ImuMotionModel(const MotionSetup& setup)
         o.body = setup.body;
         o.topic = setup.topic;
         o.sensor_frame = setup.sensor_frame;
+        if (setup.params.Has("mounting")) o.mounting = setup.Variable("mounting", VariableKind::kRotation).id;
         return o;
       }()) {}
 
@@ -106,7 +108,7 @@ std::optional<Eigen::Vector3d> ImuMotionModel::AngularRate(Time t, const NavStat
   if (samples_.empty() || t < samples_.front().stamp || t > samples_.back().stamp) return std::nullopt;
   auto it = std::upper_bound(samples_.begin(), samples_.end(), t,
                              [](Time v, const ImuSample& s) { return v < s.stamp; });
-  return Eigen::Vector3d((it - 1)->w_m - x.bg);
+  return Eigen::Vector3d(q_BS_ * ((it - 1)->w_m - x.bg));
 }
 
 void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorContext& ctx) {
@@ -128,12 +130,16 @@ void ImuMotionModel::OnNewState(const StateInfo& a, const StateInfo& b, FactorCo
     for (const auto& doubt : plausibility_.Findings()) doubts += (doubts.empty() ? "" : "; and ") + doubt;
     if (!doubts.empty()) ctx.Warn("topic " + options_.topic + ": " + doubts);
   }
+  if (!mounting_read_) UpdateMounting(ctx, 0.0);
   const NavState x_a = ctx.Estimate(a.ref);
   auto pim = std::make_shared<Preintegration>(options_.noise, x_a.ba, x_a.bg);
   IntegrateSamples(samples_, a.stamp, b.stamp, pim.get(), BeforeFirstSample::kHoldFirst);
 
   const double dt = ToSeconds(b.stamp - a.stamp);
-  ctx.AddOn({a.ref, b.ref}, std::make_unique<ImuFactor>(pim), nullptr);
+  if (options_.mounting >= 0)
+    ctx.AddOn({a.ref, b.ref}, std::make_unique<MountedImuFactor>(pim, options_.mounting), nullptr);
+  else
+    ctx.AddOn({a.ref, b.ref}, std::make_unique<ImuFactor>(pim), nullptr);
   ctx.AddOn({a.ref, b.ref},
             std::make_unique<BiasRandomWalkFactor>(dt, options_.noise.accel_bias_rw,
                                                    options_.noise.gyro_bias_rw),
@@ -149,12 +155,25 @@ std::unique_ptr<StatePredictor> ImuMotionModel::Predictor(Time t_a, Time t,
   if (t < t_a) return nullptr;
   Preintegration pim(options_.noise, x_a_bar.ba, x_a_bar.bg);
   if (!IntegrateSamples(samples_, t_a, t, &pim, BeforeFirstSample::kFail)) return nullptr;
+  if (options_.mounting >= 0) return std::make_unique<MountedPredictor>(std::move(pim), q_BS_);
   return std::make_unique<PreintegrationPredictor>(std::move(pim));
+}
+
+bool ImuMotionModel::UpdateMounting(const FactorContext& ctx, double threshold) {
+  if (options_.mounting < 0) return false;
+  const std::vector<double> v = ctx.VariableValue(options_.mounting);
+  const Eigen::Quaterniond q = Eigen::Quaterniond(v.at(3), v.at(0), v.at(1), v.at(2)).normalized();
+  if (mounting_read_ && q.angularDistance(q_BS_) <= threshold) return false;
+  mounting_read_ = true;
+  q_BS_ = q;
+  return true;
 }
 
 bool ImuMotionModel::Relinearize(const FactorContext& ctx) {
   Prune();
-  bool changed = false;
+  // A mounting that moved: the predictions (exact-time factors) were made
+  // with the old one; the engine refreshes them and solves again.
+  bool changed = UpdateMounting(ctx, options_.relinearize_mounting);
   for (Interval& in : intervals_) {
     NavState x_a;
     try {

@@ -44,6 +44,13 @@ struct ImuMotionOptions {
   /// each sample is expressed at the body origin before preintegration,
   /// w_B = R_BS w_S and f_B = R_BS f_S - w_B x (w_B x t_BS) (docs/math.md 9.2).
   std::optional<SensorFrame> sensor_frame;
+  /// The id of the rotation variable R_BS that corrects the IMU's mounting
+  /// (`mounting:`, imu_mounting.hpp), or -1: the IMU frame is the body frame
+  /// (after sensor_frame).
+  int mounting = -1;
+  /// Solve again (Relinearize) when the mounting estimate moved further than
+  /// this from the one the predictions were made with, rad.
+  double relinearize_mounting = 1e-3;
 };
 
 /// Reads the validated plugin parameters (see the header comment). Parameters
@@ -94,8 +101,9 @@ class ImuMotionModel final : public MotionModel {
   /// estimate. Returns true when any interval was re-preintegrated.
   bool Relinearize(const FactorContext& ctx) override;
 
-  /// The held sample's angular rate at t (body frame) minus x's gyro bias;
-  /// empty before the first sample or past the newest.
+  /// The held sample's angular rate at t minus x's gyro bias, turned into the
+  /// body frame by the mounting estimate; empty before the first sample or
+  /// past the newest.
   std::optional<Eigen::Vector3d> AngularRate(Time t, const NavState& x) const override;
 
   const ImuMotionOptions& options() const { return options_; }
@@ -104,6 +112,9 @@ class ImuMotionModel final : public MotionModel {
   const std::vector<ImuSample>& samples() const { return samples_; }
   /// How many intervals Relinearize has re-preintegrated so far.
   int num_repreintegrations() const { return num_repreintegrations_; }
+  /// The mounting estimate R_BS that predictions and AngularRate use
+  /// (identity without `mounting:`).
+  const Eigen::Quaterniond& mounting_estimate() const { return q_BS_; }
 
  private:
   struct Interval {
@@ -114,6 +125,10 @@ class ImuMotionModel final : public MotionModel {
   /// Forgets intervals whose factor the engine destroyed and the samples only
   /// they needed.
   void Prune();
+  /// Reads the mounting variable's estimate from ctx and holds it for the
+  /// predictions when it is the first read or moved further than `threshold`
+  /// (rad) from the one held; returns whether it did (false without `mounting:`).
+  bool UpdateMounting(const FactorContext& ctx, double threshold);
 
   ImuMotionOptions options_;
   ImuPlausibility plausibility_;  ///< the first seconds of data, reported once
@@ -124,6 +139,8 @@ class ImuMotionModel final : public MotionModel {
   Time newest_state_stamp_ = 0;
   bool have_state_ = false;
   int num_repreintegrations_ = 0;
+  Eigen::Quaterniond q_BS_ = Eigen::Quaterniond::Identity();  ///< the predictions' mounting
+  bool mounting_read_ = false;
 };
 
 }  // namespace kestrel::imu

@@ -19,7 +19,7 @@ namespace {
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "imu_preintegration";
-  d.version = "1.0.0";
+  d.version = "1.1.0";
   d.role = kestrel::PluginRole::kMotionModel;
   d.summary = "preintegrated IMU factors (Forster et al. 2017) and bias random walk between states";
   d.description = R"(The body's motion model. Between consecutive states i and j it adds
@@ -38,6 +38,15 @@ centripetal term; its angular-acceleration term `dw/dt x t_BS` is neglected, an 
 |dw/dt| |t_BS|). The biases are then estimated in the body frame. Each sample is held from its stamp to the next (zero-order hold); samples that
 straddle a state or measurement time are split. The same preintegration predicts the state
 at any measurement's own time (exact-time association), with its Jacobian.
+
+**Mounting rotation.** `mounting: <variable>` names a `variables:` entry of type rotation: the
+IMU's small unknown rotation `R_BS` in the body frame (after `sensor_frame:`, whose rotation is
+then the nominal mounting that `R_BS` corrects), for an IMU not aligned with the frame of the
+other sensors. The factors see the IMU's attitude `R_WB R_BS`; the mounting turns about the
+body origin, and the biases stay in the IMU's frame. It is observable only through a sensor
+that sees the body's own attitude: an orientation prior, lever arms, or body-frame velocities
+(docs/math.md, "Variables beyond the states"). Exact-time predictions use the estimate held at the last re-linearisation;
+when it moves more than 1 mrad, they are made again and the problem is solved again.
 
 After a solve, intervals whose bias estimate moved more than `relinearize.accel_bias` or
 `relinearize.gyro_bias` from the preintegration point are re-preintegrated and the problem
@@ -91,6 +100,12 @@ in deg/s are not caught: from the IMU alone they look like a steady yaw turn.)";
       .Min(0, false);
   d.schema.Struct("relinearize", relin,
                   "bias change thresholds (Euclidean norm) that trigger re-preintegration");
+
+  d.schema
+      .String("mounting",
+              "a rotation variable (variables:): the IMU's unknown mounting rotation R_BS in the body frame, "
+              "estimated with the trajectory")
+      .Optional();
 
   d.make_motion = [](const kestrel::MotionSetup& setup) -> std::unique_ptr<kestrel::MotionModel> {
     return std::make_unique<kestrel::imu::ImuMotionModel>(setup);

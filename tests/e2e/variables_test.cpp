@@ -102,5 +102,83 @@ TEST_F(Variables, AnUnknownLeverArmIsEstimated) {
   EXPECT_LT(Rms(s), 0.5 * ignored);
 }
 
+// An IMU turned by (2, -3, 5) deg in its body, on a vehicle whose attitude a
+// motion-capture system gives (10 Hz, 0.5 deg) in the body frame: ignoring the
+// mounting, the IMU and the attitude fixes disagree by the mounting; estimating it
+// recovers the rotation within 3 sigma.
+TEST_F(Variables, AnImuMountingRotationIsEstimated) {
+  const Eigen::Matrix3d R_BS =
+      (Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(-3 * M_PI / 180, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(2 * M_PI / 180, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  auto rows = [](const std::string& file, auto&& each) {
+    std::istringstream in(test::ReadText(file));
+    std::string line, out;
+    std::getline(in, line);
+    for (int row = 0; std::getline(in, line); ++row) {
+      std::stringstream ls(line);
+      std::string stamp, c;
+      std::getline(ls, stamp, ',');
+      std::vector<double> v;
+      while (std::getline(ls, c, ',')) v.push_back(std::stod(c));
+      out += each(row, stamp, v);
+    }
+    return out;
+  };
+  auto fmt = [](const std::string& stamp, std::initializer_list<double> values) {
+    std::ostringstream os;
+    os.precision(10);
+    os << stamp;
+    for (double x : values) os << "," << x;
+    return os.str() + "\n";
+  };
+  test::WriteText(dir_->File("data/imu_mounted.csv"),
+                  "t,ax,ay,az,wx,wy,wz\n" + rows(dir_->File("data/imu.csv"), [&](int, const std::string& t, const std::vector<double>& v) {
+                    const Eigen::Vector3d a = R_BS.transpose() * Eigen::Vector3d(v[0], v[1], v[2]);
+                    const Eigen::Vector3d w = R_BS.transpose() * Eigen::Vector3d(v[3], v[4], v[5]);
+                    return fmt(t, {a.x(), a.y(), a.z(), w.x(), w.y(), w.z()});
+                  }));
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5 * M_PI / 180);
+  test::WriteText(dir_->File("data/attitude.csv"),
+                  "t,qx,qy,qz,qw\n" + rows(dir_->File("data/truth.csv"), [&](int row, const std::string& t, const std::vector<double>& v) {
+                    if (row % 10 != 0) return std::string();  // 10 Hz, at the states
+                    const Eigen::Vector3d e(noise(rng), noise(rng), noise(rng));
+                    const Eigen::Quaterniond q = Eigen::Quaterniond(v[6], v[3], v[4], v[5]) *
+                                                 Eigen::Quaterniond(Eigen::AngleAxisd(e.norm(), e.normalized()));
+                    return fmt(t, {q.x(), q.y(), q.z(), q.w()});
+                  }));
+  const std::string mounted =
+      "--set data.topics./uav/imu.file=imu_mounted.csv"
+      " --set 'data.topics./uav/attitude={file: attitude.csv, type: orientation}'"
+      " --set 'factors.attitude={plugin: orientation_prior, body: uav, topic: /uav/attitude, sigma_deg: [0.5, 0.5, 0.5]}'";
+  auto attitude_rms = [](const nlohmann::json& s) {  // deg
+    return double(s["bodies"]["uav"]["metrics"]["attitude_rad"]["angle"]["rms"]) * 180 / M_PI;
+  };
+  const auto ignored = Run(mounted, "mounting_ignored");
+  const auto s = Run(mounted + " --set 'variables.imu_mount={type: rotation, prior: {sigma_deg: 10}}'"
+                               " --set bodies.uav.motion.mounting=imu_mount",
+                     "mounting_estimated");
+  RecordProperty("ignored_rms_m", std::to_string(Rms(ignored)));
+  RecordProperty("estimated_rms_m", std::to_string(Rms(s)));
+  RecordProperty("ignored_attitude_rms_deg", std::to_string(attitude_rms(ignored)));
+  RecordProperty("estimated_attitude_rms_deg", std::to_string(attitude_rms(s)));
+  const auto& v = s["variables"]["imu_mount"];
+  const auto value = v["value"].get<std::vector<double>>();
+  const Eigen::Quaterniond q(value[3], value[0], value[1], value[2]);
+  // The error as the right perturbation: q = q_true Exp(e), per axis against the 1-sigma.
+  const Eigen::AngleAxisd err(Eigen::Quaterniond(R_BS).conjugate() * q);
+  const Eigen::Vector3d e = err.angle() * err.axis() * 180 / M_PI;
+  for (int k = 0; k < 3; ++k) {
+    const double sigma = v["sigma_deg"][k];
+    RecordProperty("mounting_error_deg_" + std::to_string(k), std::to_string(e[k]) + " +- " + std::to_string(sigma));
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(sigma, 0.5);
+    EXPECT_LT(std::abs(e[k]), 3 * sigma) << "axis " << k << ": " << e[k] << " +- " << sigma << " deg";
+  }
+  EXPECT_LT(Rms(s), Rms(ignored));
+  EXPECT_LT(attitude_rms(s), 0.5 * attitude_rms(ignored));
+}
+
 }  // namespace
 }  // namespace kestrel

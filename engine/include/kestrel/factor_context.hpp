@@ -112,6 +112,13 @@ class FactorContext {
   /// before t); empty when the body has no motion model that knows it or t is
   /// outside its data.
   virtual std::optional<Eigen::Vector3d> AngularRate(int body, Time t) const = 0;
+
+  /// The current estimate of a variable (VariableInfo::id, as in
+  /// FactorSetup::variables): a vector's dim values, a rotation's quaternion
+  /// x y z w. For what a plugin needs outside a residual (a motion model's
+  /// predictions, a re-linearisation test); residuals get the values from the
+  /// solver. Throws kestrel::Error for an id that does not exist.
+  virtual std::vector<double> VariableValue(int id) const = 0;
 };
 
 }  // namespace kestrel

@@ -5,12 +5,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "kestrel/factor_context.hpp"
 #include "kestrel/measurement.hpp"
 #include "kestrel/nav_state.hpp"
 #include "kestrel/params.hpp"
 #include "kestrel/sensor_frame.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel {
 
@@ -33,6 +35,15 @@ struct MotionSetup {
   /// `sensor_frame:` of the motion section resolved to the body's frame
   /// (e.g. the IMU's mounting); empty when the measurements are in the body frame.
   std::optional<SensorFrame> sensor_frame;
+  /// Every variable declared under `variables:`; find one a parameter names
+  /// with Variable() (e.g. an IMU's mounting rotation).
+  std::vector<VariableInfo> variables;
+
+  /// The variable that the string parameter `key` names, of `kind` and
+  /// dimension `dim` (0: any); a ConfigError at the key otherwise.
+  const VariableInfo& Variable(const std::string& key, VariableKind kind, int dim = 0) const {
+    return FindVariable(params, key, variables, kind, dim);
+  }
 };
 
 class MotionModel {

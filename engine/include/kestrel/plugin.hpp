@@ -45,7 +45,7 @@
 /// breaks binary compatibility (layout of a struct a plugin sees, a virtual
 /// function added, removed or changed, a changed meaning); see docs/plugin-guide.md.
 #ifndef KESTREL_PLUGIN_API_VERSION
-#define KESTREL_PLUGIN_API_VERSION 8
+#define KESTREL_PLUGIN_API_VERSION 9
 #endif
 
 namespace kestrel {

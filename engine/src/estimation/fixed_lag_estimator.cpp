@@ -69,7 +69,10 @@ void FixedLagEstimator::Update(EstimatorHost& host, Time stamp) {
   const bool relinearized = r.usable && !r.empty && host.Relinearize();
   relinearize_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - tr).count();
   if (relinearized) {
-    // IMU re-preintegrated at new biases: its factors changed; solve again.
+    // IMU re-preintegrated at new biases, or a motion model's variable (an IMU
+    // mounting) moved: its factors changed, and the window's exact-time
+    // predictions are made again at the estimate; solve again.
+    host.RefreshPredictors();
     SolveReport again = smoother_.Update(g, stamp, leave);
     again.iterations += r.iterations;
     again.initial_cost = r.initial_cost;

@@ -139,6 +139,10 @@ void Session::Prepare() {
     if (bc.rate_hz > 0) br.period = FromSeconds(1.0 / bc.rate_hz);
     bodies_.push_back(std::move(br));
   }
+  // Variables beyond the states: in the graph before the motion models and
+  // factors that name them.
+  std::vector<VariableInfo> variables;
+  for (const auto& vd : pipeline_.variables) variables.push_back(graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     BodyRuntime& br = bodies_[b];
     const BodyConfig& bc = *br.cfg;
@@ -163,6 +167,7 @@ void Session::Prepare() {
       if (t) {
         MotionSetup ms{bc.name, static_cast<int>(b), t->name, t->type, bc.motion->params,
                        bc.motion->sensor_frame.resolved};
+        ms.variables = variables;
         try {
           br.motion = bc.motion->plugin->d().make_motion(ms);
         } catch (const ConfigError& e) {
@@ -197,9 +202,6 @@ void Session::Prepare() {
     if (!bc.follow.empty()) bodies_[pipeline_.BodyIndex(bc.follow)].followers.push_back(static_cast<int>(b));
   }
 
-  // Variables beyond the states: in the graph before the factors that name them.
-  std::vector<VariableInfo> variables;
-  for (const auto& vd : pipeline_.variables) variables.push_back(graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info);
   for (const auto& fc : pipeline_.factors) {
     if (!fc.enabled) continue;
     const PluginDescriptor& d = fc.plugin->d();

@@ -86,6 +86,7 @@ class Session final : public FactorContext, public EstimatorHost {
   int BodyId(const std::string& name) const override { return pipeline_.BodyIndex(name); }
   void Warn(const std::string& message) override;
   std::optional<Eigen::Vector3d> AngularRate(int body, Time t) const override;
+  std::vector<double> VariableValue(int id) const override;
 
  private:
   struct BodyRuntime {

@@ -178,6 +178,14 @@ std::optional<Eigen::Vector3d> Session::AngularRate(int body, Time t) const {
   return bodies_[body].motion->AngularRate(t, graph_.Get(states[static_cast<std::size_t>(idx)].ref));
 }
 
+std::vector<double> Session::VariableValue(int id) const {
+  if (id < 0 || id >= graph_.NumVariables())
+    throw Error("VariableValue: no variable of id " + std::to_string(id) + " (the pipeline declares " +
+                std::to_string(graph_.NumVariables()) + ")");
+  const GraphVariable& v = graph_.variable(id);
+  return std::vector<double>(v.value.begin(), v.value.begin() + v.ambient);
+}
+
 std::string Session::FrameIdMismatch(const std::string& frame_id, const SensorFrameConfig& sf,
                                      const std::vector<std::string>& bodies, const std::string& consumer) const {
   const std::string id = NormalizeFrameId(frame_id);
