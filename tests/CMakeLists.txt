@@ -51,6 +51,7 @@ kestrel_test(engine_tests
   engine/frames_test.cpp
   engine/flag_agreement_test.cpp
   engine/variable_prior_test.cpp
+  engine/variable_request_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.

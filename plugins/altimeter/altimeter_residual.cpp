@@ -1,5 +1,7 @@
 #include "altimeter_residual.hpp"
 
+#include <algorithm>
+
 #include "kestrel/so3.hpp"
 
 namespace kestrel::altimeter {
@@ -17,13 +19,9 @@ bool AltimeterResidual::Evaluate(const NavState* const* x, double* residual, dou
   double predicted = h;
   Eigen::Matrix<double, 1, NavState::kTangentDim> dpred = dh;
   if (m_.range_finder) {
-    double c = -up.dot(R * m_.beam_axis);
+    const double c = CosTilt(R);
     Eigen::Matrix<double, 1, NavState::kTangentDim> dc = Eigen::Matrix<double, 1, NavState::kTangentDim>::Zero();
-    if (c >= m_.min_cos_tilt) {
-      dc.segment<3>(NavState::kPhi) = up * R * so3::Skew(m_.beam_axis);
-    } else {
-      c = m_.min_cos_tilt;
-    }
+    if (-up.dot(R * m_.beam_axis) >= m_.min_cos_tilt) dc.segment<3>(NavState::kPhi) = up * R * so3::Skew(m_.beam_axis);
     predicted = h / c;
     dpred = dh / c - (h / (c * c)) * dc;
   }
@@ -32,6 +30,22 @@ bool AltimeterResidual::Evaluate(const NavState* const* x, double* residual, dou
     Eigen::Map<Eigen::Matrix<double, 1, NavState::kTangentDim>> j(J[0]);
     j = inv_sigma_ * dpred;
   }
+  return true;
+}
+
+double AltimeterResidual::CosTilt(const Eigen::Matrix3d& R) const {
+  return std::max(-m_.up.dot(R * m_.beam_axis), m_.min_cos_tilt);
+}
+
+double AltimeterResidual::ReferenceJacobian(const NavState& x) const {
+  return -inv_sigma_ / (m_.range_finder ? CosTilt(x.R_WB()) : 1.0);
+}
+
+bool ReferenceHeightResidual::Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                                       double* const* jacobians, double* const* variable_jacobians) const {
+  const AltimeterResidual at = altimeter_.WithReference(variables[0][0]);
+  if (!at.Evaluate(states, residual, jacobians)) return false;
+  if (variable_jacobians && variable_jacobians[0]) variable_jacobians[0][0] = at.ReferenceJacobian(*states[0]);
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "kestrel/state_residual.hpp"
+#include "kestrel/variable.hpp"
 
 namespace kestrel::altimeter {
 
@@ -28,9 +29,36 @@ class AltimeterResidual final : public StateResidual {
   bool Evaluate(const NavState* const* states, double* residual,
                 double* const* jacobians) const override;
 
+  /// The same measurement against another reference height h0.
+  AltimeterResidual WithReference(double reference_height) const {
+    AltimeterResidual r = *this;
+    r.m_.reference_height = reference_height;
+    return r;
+  }
+  /// d r / d h0 at the state: -1 / sigma (elevation), -1 / (c sigma) (range finder).
+  double ReferenceJacobian(const NavState& x) const;
+
  private:
+  /// The beam's cosine c as Evaluate uses it (held at min_cos_tilt below it).
+  double CosTilt(const Eigen::Matrix3d& R) const;
+
   double z_, inv_sigma_;
   Model m_;
+};
+
+/// The altimeter against an unknown reference height h0 (a vector variable of
+/// dim 1, m: a barometer's zero level, a floor's height), r as above at h0.
+class ReferenceHeightResidual final : public VariableResidual {
+ public:
+  ReferenceHeightResidual(AltimeterResidual altimeter, int reference_variable)
+      : VariableResidual({reference_variable}), altimeter_(std::move(altimeter)) {}
+  int Dimension() const override { return 1; }
+  int NumStates() const override { return 1; }
+  bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                double* const* jacobians, double* const* variable_jacobians) const override;
+
+ private:
+  AltimeterResidual altimeter_;
 };
 
 }  // namespace kestrel::altimeter

@@ -18,13 +18,25 @@ class Altimeter final : public kestrel::FactorPlugin {
     Eigen::Vector3d beam = s.params.Vector3("beam_axis");
     if (beam.norm() < 1e-9) s.params.Fail("beam_axis", "must be a non-zero direction");
     model_.beam_axis = beam.normalized();
+    if (s.params.Has("reference_height_sigma")) {
+      // The plugin's own variable: the user declares nothing under variables:.
+      kestrel::VariableRequest r;
+      r.name = "reference_height";
+      r.initial = {model_.reference_height};
+      r.prior_sigma = {s.params.Double("reference_height_sigma")};
+      reference_ = s.DeclareVariable(r).id;
+    }
   }
   void OnMeasurement(const kestrel::Measurement& m, kestrel::FactorContext& ctx) override {
     const double z = m.values[0];
     if (model_.range_finder && z < 0)
       throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': range " + std::to_string(z) +
                                " m is negative");
-    ctx.AddAt(m.stamp, {body_}, std::make_unique<kestrel::altimeter::AltimeterResidual>(z, sigma_, model_), &m);
+    kestrel::altimeter::AltimeterResidual r(z, sigma_, model_);
+    if (reference_ >= 0)
+      ctx.AddAt(m.stamp, {body_}, std::make_unique<kestrel::altimeter::ReferenceHeightResidual>(r, reference_), &m);
+    else
+      ctx.AddAt(m.stamp, {body_}, std::make_unique<kestrel::altimeter::AltimeterResidual>(r), &m);
   }
 
  private:
@@ -32,12 +44,13 @@ class Altimeter final : public kestrel::FactorPlugin {
   int body_;
   double sigma_;
   kestrel::altimeter::AltimeterResidual::Model model_;
+  int reference_ = -1;  ///< the estimated reference height's variable, or -1: reference_height is known
 };
 
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "altimeter";
-  d.version = "1.0.0";
+  d.version = "1.1.0";
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "height above a flat reference level (elevation), or a downward range finder (height / cos tilt)";
   d.accepted_types = {"range", "scalar"};
@@ -50,11 +63,19 @@ kestrel::PluginDescriptor Describe() {
   `r = (h / c - z) / sigma`. Below a cosine of 0.2 (tilt > 78 deg) c is held at 0.2.
 
 `up` is the world's up direction: `[0, 0, 1]` in ENU (the default), `[0, 0, -1]` in NED.
-A negative range-finder reading is a data error.)";
+A negative range-finder reading is a data error.
+
+**Unknown reference.** With `reference_height_sigma`, the reference height is estimated with
+the trajectory (a barometer's zero level, a floor's height): the instance declares its own
+variable `<instance>.reference_height` (no `variables:` entry needed), with a prior of that
+sigma around `reference_height`; summary.json and variables.csv report it. `dr/dh0 = -1/sigma`
+(elevation), `-1/(c sigma)` (range finder).)";
   d.schema.Double("sigma", "m", "standard deviation of the measured height or range").Min(0, false);
   d.schema.Enum("mode", {"elevation", "range_finder"}, "what the sensor measures").Default("elevation");
   d.schema.Vector("up", 3, "", "the world's up direction: [0, 0, 1] for ENU, [0, 0, -1] for NED").Default({0, 0, 1});
   d.schema.Double("reference_height", "m", "height of the reference level (floor) along up").Default(0.0);
+  d.schema.Double("reference_height_sigma", "m", "estimate the reference height: the sigma of its prior around "
+                  "reference_height (declares the variable <instance>.reference_height)").Min(0, false).Optional();
   d.schema.Vector("lever_arm", 3, "m", "sensor position in the body frame").Default({0, 0, 0});
   d.schema.Vector("beam_axis", 3, "", "range finder: beam direction in the body frame").Default({0, 0, -1});
   d.make_factor = [](const kestrel::FactorSetup& s) { return std::make_unique<Altimeter>(s); };

@@ -180,5 +180,45 @@ TEST_F(Variables, AnImuMountingRotationIsEstimated) {
   EXPECT_LT(attitude_rms(s), 0.5 * attitude_rms(ignored));
 }
 
+// A barometer-like altimeter (25 Hz, 5 cm) that reads heights above an unknown level 1.7 m
+// below the world's origin: taken as 0, it pulls the track down; with
+// reference_height_sigma the altimeter instance declares its own variable (no variables:
+// entry) and recovers the level within 3 sigma.
+TEST_F(Variables, APluginDeclaredReferenceHeightIsEstimated) {
+  std::istringstream truth(test::ReadText(dir_->File("data/truth.csv")));
+  std::string line, csv = "t,value\n";
+  std::getline(truth, line);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (int row = 0; std::getline(truth, line); ++row) {
+    if (row % 4 != 1) continue;  // 25 Hz
+    std::stringstream ls(line);
+    std::string stamp, x, y, z;
+    std::getline(ls, stamp, ',');
+    std::getline(ls, x, ',');
+    std::getline(ls, y, ',');
+    std::getline(ls, z, ',');
+    csv += stamp + "," + std::to_string(std::stod(z) + 1.7 + noise(rng)) + "\n";
+  }
+  test::WriteText(dir_->File("data/height.csv"), csv);
+  const std::string baro =
+      "--set 'data.topics./uav/height={file: height.csv, type: scalar}'"
+      " --set 'factors.baro={plugin: altimeter, body: uav, topic: /uav/height, sigma: 0.05}'";
+  const double ignored = Rms(Run(baro, "reference_ignored"));
+  const auto s = Run(baro + " --set factors.baro.reference_height_sigma=5", "reference_estimated");
+  RecordProperty("ignored_rms_m", std::to_string(ignored));
+  RecordProperty("estimated_rms_m", std::to_string(Rms(s)));
+  ASSERT_TRUE(s["variables"].contains("baro.reference_height")) << s["variables"].dump();
+  const auto& v = s["variables"]["baro.reference_height"];
+  const double h0 = v["value"][0], sigma = v["sigma"][0];
+  RecordProperty("reference_height_m", std::to_string(h0) + " +- " + std::to_string(sigma));
+  EXPECT_GT(sigma, 0.0);
+  EXPECT_LT(sigma, 0.05);
+  EXPECT_LT(std::abs(h0 - (-1.7)), 3 * sigma) << h0 << " +- " << sigma;
+  EXPECT_LT(Rms(s), 0.5 * ignored);
+  EXPECT_NE(test::ReadText(dir_->File("reference_estimated/variables.csv")).find("baro.reference_height,vector,"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace kestrel

@@ -45,6 +45,32 @@ TEST(AltimeterResidual, JacobiansMatchNumeric) {
   }
 }
 
+// The plugin's own variable (an unknown reference height): the residual is the altimeter's
+// at that reference, and its variable Jacobian matches numeric differentiation in both modes.
+TEST(ReferenceHeightResidual, IsTheAltimeterAtTheVariablesReference) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    for (bool range_finder : {false, true}) {
+      Model m;
+      m.lever_arm = Eigen::Vector3d(0.1, -0.05, -0.2);
+      m.range_finder = range_finder;
+      NavState x = testing::RandomState(seed);
+      x.q_WB = Eigen::Quaterniond(so3::Exp(Eigen::Vector3d(0.2, -0.3, 0.5 * seed)));
+      const double h0 = 0.4 * seed - 1.0;
+      const ReferenceHeightResidual with_variable(AltimeterResidual(2.0, 0.1, m), 0);
+      auto c = testing::CheckJacobians(with_variable, {x}, {{VariableKind::kVector, {h0}}});
+      EXPECT_TRUE(c.ok) << c.report;
+      m.reference_height = h0;
+      const NavState* xs[] = {&x};
+      const double v[] = {h0};
+      const double* vs[] = {v};
+      double known = 0, estimated = 1;
+      AltimeterResidual(2.0, 0.1, m).Evaluate(xs, &known, nullptr);
+      with_variable.Evaluate(xs, vs, &estimated, nullptr, nullptr);
+      EXPECT_NEAR(known, estimated, 1e-12);
+    }
+  }
+}
+
 TEST(AltimeterResidual, AloneRecoversTheHeightOnly) {
   NavState x0;
   x0.p_W = Eigen::Vector3d(1, 2, 0);

@@ -1,11 +1,13 @@
 // Role "factor": turns the measurements of a topic into factors.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "kestrel/error.hpp"
 #include "kestrel/factor_context.hpp"
 #include "kestrel/measurement.hpp"
 #include "kestrel/params.hpp"
@@ -34,6 +36,19 @@ struct FactorSetup {
   /// dimension `dim` (0: any); a ConfigError at the key otherwise.
   const VariableInfo& Variable(const std::string& key, VariableKind kind, int dim = 0) const {
     return FindVariable(params, key, variables, kind, dim);
+  }
+
+  /// Set by the engine; call through DeclareVariable.
+  std::function<VariableInfo(const VariableRequest&)> declare_variable;
+
+  /// Declares a variable of the instance's own (see VariableRequest): in the
+  /// graph from now on, estimated with the trajectory and reported as
+  /// "<instance>.<name>". Call it from the plugin's constructor. A request that
+  /// is not valid (a bad name, dimension, initial value or sigma, a name the
+  /// instance declared already) is a PluginError.
+  VariableInfo DeclareVariable(const VariableRequest& request) const {
+    if (!declare_variable) throw PluginError("instance '" + instance + "': DeclareVariable outside the engine");
+    return declare_variable(request);
   }
 };
 

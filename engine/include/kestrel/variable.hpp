@@ -29,6 +29,17 @@ struct VariableInfo {
   bool fixed = false;  ///< held at its initial value
 };
 
+/// A variable that a plugin declares for itself (FactorSetup::DeclareVariable),
+/// e.g. an altimeter's unknown reference height: the user sets no `variables:`
+/// entry, and the outputs name it "<instance>.<name>".
+struct VariableRequest {
+  std::string name;  ///< within the instance: lower case, digits and '_', e.g. "reference_height"
+  VariableKind kind = VariableKind::kVector;
+  int dim = 1;                     ///< a vector's dimension, 1..3 (a rotation: ignored, 3)
+  std::vector<double> initial;     ///< ambient values (a rotation's quaternion x y z w); empty: zeros / identity
+  std::vector<double> prior_sigma;  ///< a prior around `initial`, one sigma per tangent axis (a rotation's in rad); empty: none
+};
+
 /// Looks up the variable that the string parameter `key` of `params` names, and
 /// checks its kind and dimension (dim 0: any). A name that is not declared, or a
 /// variable of another kind or dimension, is a ConfigError at the key (with the

@@ -141,8 +141,10 @@ void Session::Prepare() {
   }
   // Variables beyond the states: in the graph before the motion models and
   // factors that name them.
+  // Plugins may declare their own (FactorSetup::DeclareVariable) as they are made.
+  std::vector<VariableDecl> decls = pipeline_.variables;
   std::vector<VariableInfo> variables;
-  for (const auto& vd : pipeline_.variables) variables.push_back(graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info);
+  for (auto& vd : decls) variables.push_back(vd.info = graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     BodyRuntime& br = bodies_[b];
     const BodyConfig& bc = *br.cfg;
@@ -213,6 +215,15 @@ void Session::Prepare() {
     fs.params = fc.params;
     fs.sensor_frame = fc.sensor_frame.resolved;
     fs.variables = variables;
+    fs.declare_variable = [&, instance = fc.name](const VariableRequest& request) {
+      VariableDecl vd = VariableFromRequest(request, instance);
+      for (const auto& v : variables)
+        if (v.name == vd.info.name) throw PluginError("factor '" + instance + "': variable '" + v.name + "' declared twice");
+      vd.info = graph_.variable(graph_.AddVariable(vd.info, vd.initial)).info;
+      variables.push_back(vd.info);
+      decls.push_back(vd);
+      return vd.info;
+    };
     if (!d.accepted_types.empty()) {
       if (fc.topic.empty()) {
         sink.Add(fc.where, key + ".topic", "plugin '" + d.name + "' needs a topic of type " + Join(d.accepted_types));
@@ -255,14 +266,12 @@ void Session::Prepare() {
   sink.ThrowIfAny();
   estimator_ = MakeEstimator(pipeline_);
   report_.estimator = pipeline_.estimator.String("type");
-  for (std::size_t k = 0; k < pipeline_.variables.size(); ++k) {
-    const VariableDecl& vd = pipeline_.variables[k];
+  for (const VariableDecl& vd : decls) {
     if (!vd.prior) continue;
     current_instance_ = static_cast<int>(stats_.size());
     stats_.push_back({"variables." + vd.info.name + ".prior", "(engine)", "prior"});
     instances_.push_back({});
-    AddOn({}, std::make_unique<VariablePrior>(static_cast<int>(k), vd.info.kind, vd.prior->mean, vd.prior->sigma),
-          nullptr);
+    AddOn({}, std::make_unique<VariablePrior>(vd.info.id, vd.info.kind, vd.prior->mean, vd.prior->sigma), nullptr);
   }
   current_instance_ = -1;
   const std::vector<std::string> formats = pipeline_.outputs.StringList("trajectory");

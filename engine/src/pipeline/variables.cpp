@@ -145,4 +145,41 @@ std::vector<VariableDecl> ParseVariables(const Node* node, DiagnosticSink& sink)
   return out;
 }
 
+VariableDecl VariableFromRequest(const VariableRequest& r, const std::string& instance) {
+  auto fail = [&](const std::string& what) {
+    throw PluginError("factor '" + instance + "': DeclareVariable('" + r.name + "'): " + what);
+  };
+  if (r.name.empty() || r.name.size() > 64 ||
+      r.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+    fail("a name is 1 to 64 characters of a-z, 0-9 and _");
+  VariableDecl d;
+  d.info.name = instance + "." + r.name;
+  d.info.kind = r.kind;
+  const bool rotation = r.kind == VariableKind::kRotation;
+  d.info.dim = rotation ? 3 : r.dim;
+  if (!rotation && (r.dim < 1 || r.dim > 3)) fail("a vector's dim is 1..3, not " + std::to_string(r.dim));
+  const std::size_t ambient = rotation ? 4 : static_cast<std::size_t>(d.info.dim);
+  d.initial = r.initial;
+  if (d.initial.empty()) {
+    d.initial.assign(ambient, 0.0);
+    if (rotation) d.initial[3] = 1.0;
+  }
+  if (d.initial.size() != ambient)
+    fail(std::to_string(r.initial.size()) + " initial values; expected " + std::to_string(ambient));
+  for (double v : d.initial)
+    if (!std::isfinite(v)) fail("an initial value is not finite");
+  if (rotation) {
+    const Eigen::Vector4d q(d.initial[0], d.initial[1], d.initial[2], d.initial[3]);
+    if (std::abs(q.norm() - 1.0) > 1e-6) fail("the initial quaternion is not unit (norm " + std::to_string(q.norm()) + ")");
+  }
+  if (!r.prior_sigma.empty()) {
+    if (static_cast<int>(r.prior_sigma.size()) != d.info.dim)
+      fail(std::to_string(r.prior_sigma.size()) + " prior sigmas; expected " + std::to_string(d.info.dim));
+    for (double sigma : r.prior_sigma)
+      if (!(std::isfinite(sigma) && sigma > 0)) fail("a prior sigma is not a finite number > 0");
+    d.prior = VariableDecl::Prior{d.initial, r.prior_sigma};
+  }
+  return d;
+}
+
 }  // namespace kestrel

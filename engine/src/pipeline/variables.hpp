@@ -31,4 +31,9 @@ ParamSchema VariableSchema();
 /// Parses `variables:` (nullptr or null: none); every error goes to `sink`.
 std::vector<VariableDecl> ParseVariables(const config::Node* node, DiagnosticSink& sink);
 
+/// A variable that the factor instance `instance` declares for itself
+/// (FactorSetup::DeclareVariable), named "<instance>.<name>"; a PluginError
+/// naming the instance when the request is not valid.
+VariableDecl VariableFromRequest(const VariableRequest& request, const std::string& instance);
+
 }  // namespace kestrel
