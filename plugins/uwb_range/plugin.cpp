@@ -1,6 +1,7 @@
 // Plugin "uwb_range": UWB ranges between two bodies (the UAV and the UGV),
 // or from a body to a fixed anchor.
 #include <map>
+#include <tuple>
 
 #include "kestrel/error.hpp"
 #include "kestrel/plugin.hpp"
@@ -18,13 +19,23 @@ class UwbRange final : public kestrel::FactorPlugin {
         l_b_(s.params.Vector3("antenna_b")),
         has_anchor_(s.params.Has("anchor")) {
     if (has_anchor_) anchor_ = s.params.Vector3("anchor");
-    if (s.params.Has("bias")) bias_ = s.Variable("bias", kestrel::VariableKind::kVector, 1).id;
+    if (s.params.Has("bias")) variables_.bias = s.Variable("bias", kestrel::VariableKind::kVector, 1).id;
+    for (const auto& [key, constant, id] :
+         {std::tuple{"antenna_a_from", &l_a_, &variables_.antenna_a}, std::tuple{"antenna_b_from", &l_b_, &variables_.antenna_b}}) {
+      if (!s.params.Has(key)) continue;
+      const std::string fixed = std::string(key).substr(0, 9);
+      if (constant->squaredNorm() > 0)
+        s.params.Fail(key, "the antenna's lever arm is the variable's: give no " + fixed + " as well");
+      *id = s.Variable(key, kestrel::VariableKind::kVector, 3).id;
+    }
+    if (variables_.antenna_b >= 0 && bodies_.size() != 2)
+      s.params.Fail("antenna_b_from", "a second body's antenna goes with between: [a, b]; an anchor has none");
     if (s.params.Has("anchors")) {
       if (has_anchor_) s.params.Fail("anchors", "give one fixed anchor (anchor:) or a table of them (anchors:), not both");
       for (const auto& [id, a] : s.params.Map("anchors")) {
         anchors_[id] = a->Vector3("position");
         if (a->Has("bias")) {
-          if (bias_ >= 0) a->Fail("bias", "give one bias for the instance (bias:) or one per anchor, not both");
+          if (variables_.bias >= 0) a->Fail("bias", "give one bias for the instance (bias:) or one per anchor, not both");
           anchor_bias_[id] = kestrel::FindVariable(*a, "bias", s.variables, kestrel::VariableKind::kVector, 1).id;
         }
       }
@@ -43,21 +54,20 @@ class UwbRange final : public kestrel::FactorPlugin {
     if (z < 0)
       throw kestrel::DataError(m.origin + ": factor '" + instance_ + "': range " + std::to_string(z) +
                                " m is negative");
-    using kestrel::uwb_range::BiasedRangeResidual;
     using kestrel::uwb_range::RangeResidual;
-    int bias = bias_;
+    kestrel::uwb_range::RangeVariables variables = variables_;
     std::unique_ptr<RangeResidual> range;
     if (!anchors_.empty()) {
       range = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, AnchorOf(m)));
-      if (auto it = anchor_bias_.find(m.id); it != anchor_bias_.end()) bias = it->second;
+      if (auto it = anchor_bias_.find(m.id); it != anchor_bias_.end()) variables.bias = it->second;
     } else if (has_anchor_) {
       range = std::make_unique<RangeResidual>(RangeResidual::ToAnchor(z, sigma_, l_a_, anchor_));
     } else {
       range = std::make_unique<RangeResidual>(z, sigma_, l_a_, l_b_);
     }
     std::unique_ptr<kestrel::StateResidual> r;
-    if (bias >= 0)
-      r = std::make_unique<BiasedRangeResidual>(std::move(*range), bias);
+    if (variables.any())
+      r = std::make_unique<kestrel::uwb_range::VariableRangeResidual>(std::move(*range), variables);
     else
       r = std::move(range);
     ctx.AddAt(m.stamp, bodies_, std::move(r), &m);
@@ -82,7 +92,7 @@ class UwbRange final : public kestrel::FactorPlugin {
   std::string instance_;
   std::vector<int> bodies_;
   std::map<std::string, Eigen::Vector3d> anchors_;
-  int bias_ = -1;                           ///< the instance's bias variable, or -1
+  kestrel::uwb_range::RangeVariables variables_;  ///< the instance's bias and antenna variables
   std::map<std::string, int> anchor_bias_;  ///< per-anchor bias variables
   double sigma_;
   Eigen::Vector3d l_a_, l_b_, anchor_ = Eigen::Vector3d::Zero();
@@ -92,7 +102,7 @@ class UwbRange final : public kestrel::FactorPlugin {
 kestrel::PluginDescriptor Describe() {
   kestrel::PluginDescriptor d;
   d.name = "uwb_range";
-  d.version = "1.0.0";
+  d.version = "1.1.0";
   d.role = kestrel::PluginRole::kFactor;
   d.summary = "UWB range between the antennas of two bodies (between: [a, b]) or to a fixed anchor";
   d.accepted_types = {"range"};
@@ -113,10 +123,21 @@ Add `robust: {loss: huber, scale: 3}` against non-line-of-sight outliers.
 **Range bias.** `bias: <variable>` names a `variables:` entry (type vector, dim 1): a constant
 bias of every range of the instance, estimated with the trajectory,
 `r = (|...| + b - z) / sigma`. With an anchors table, each anchor may name its own
-(`anchors: {A1: {position: [...], bias: bias_a1}}`) instead.)";
+(`anchors: {A1: {position: [...], bias: bias_a1}}`) instead.
+
+**Unknown antenna positions.** `antenna_a_from: <variable>` (and `antenna_b_from:` between two
+bodies) names a `variables:` entry (type vector, dim 3, m) that replaces the constant
+`antenna_a` (`antenna_b`): the antenna's lever arm in its body's frame, estimated with the
+trajectory, `dr/dl_a = u^T R_a / sigma`, `dr/dl_b = -u^T R_b / sigma` (u the unit vector from
+b's antenna to a's). It is observable when the body turns (the lever arm moves the antenna
+differently at other attitudes).)";
   d.schema.Double("sigma", "m", "range standard deviation").Min(0, false);
   d.schema.Vector("antenna_a", 3, "m", "antenna position in the frame of the first body").Default({0, 0, 0});
   d.schema.Vector("antenna_b", 3, "m", "antenna position in the frame of the second body").Default({0, 0, 0});
+  d.schema.String("antenna_a_from", "a vector variable of dim 3 (variables:, m): the first body's antenna position "
+                  "in its frame, estimated (instead of antenna_a)").Optional();
+  d.schema.String("antenna_b_from", "a vector variable of dim 3 (variables:, m): the second body's antenna position "
+                  "in its frame, estimated (instead of antenna_b)").Optional();
   d.schema.Vector("anchor", 3, "m", "fixed anchor position in the world frame (with body: instead of between:)")
       .Optional();
   kestrel::ParamSchema anchor;

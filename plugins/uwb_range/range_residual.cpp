@@ -46,11 +46,48 @@ bool RangeResidual::Evaluate(const NavState* const* x, double* residual, double*
   return true;
 }
 
-bool BiasedRangeResidual::Evaluate(const NavState* const* states, const double* const* variables, double* residual,
-                                   double* const* jacobians, double* const* variable_jacobians) const {
-  if (!range_.Evaluate(states, residual, jacobians)) return false;
-  residual[0] += variables[0][0] * range_.inv_sigma();
-  if (variable_jacobians && variable_jacobians[0]) variable_jacobians[0][0] = range_.inv_sigma();
+void RangeResidual::AntennaJacobians(const NavState* const* x, Eigen::RowVector3d* d_l_a,
+                                     Eigen::RowVector3d* d_l_b) const {
+  const Eigen::Matrix3d Ra = x[0]->R_WB();
+  Eigen::Matrix3d Rb = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d b = p_anchor_;
+  if (!anchor_) {
+    Rb = x[1]->R_WB();
+    b = x[1]->p_W + Rb * l_b_;
+  }
+  const Eigen::Vector3d d = x[0]->p_W + Ra * l_a_ - b;
+  const double n = d.norm();
+  const Eigen::RowVector3d u = n > 1e-9 ? Eigen::RowVector3d(d.transpose() / n) : Eigen::RowVector3d::Zero();
+  *d_l_a = inv_sigma_ * u * Ra;
+  *d_l_b = anchor_ ? Eigen::RowVector3d::Zero() : Eigen::RowVector3d(-inv_sigma_ * u * Rb);
+}
+
+std::vector<int> RangeVariables::Ids() const {
+  std::vector<int> ids;
+  for (int id : {bias, antenna_a, antenna_b})
+    if (id >= 0) ids.push_back(id);
+  return ids;
+}
+
+bool VariableRangeResidual::Evaluate(const NavState* const* states, const double* const* variables, double* residual,
+                                     double* const* jacobians, double* const* variable_jacobians) const {
+  int k = 0;
+  const int k_bias = v_.bias >= 0 ? k++ : -1;
+  const int k_a = v_.antenna_a >= 0 ? k++ : -1;
+  const int k_b = v_.antenna_b >= 0 ? k++ : -1;
+  const Eigen::Vector3d l_a = k_a >= 0 ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(variables[k_a])) : range_.antenna_a();
+  const Eigen::Vector3d l_b = k_b >= 0 ? Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(variables[k_b])) : range_.antenna_b();
+  const RangeResidual at = range_.WithAntennas(l_a, l_b);
+  if (!at.Evaluate(states, residual, jacobians)) return false;
+  if (k_bias >= 0) residual[0] += variables[k_bias][0] * at.inv_sigma();
+  if (!variable_jacobians) return true;
+  if (k_bias >= 0 && variable_jacobians[k_bias]) variable_jacobians[k_bias][0] = at.inv_sigma();
+  if ((k_a >= 0 && variable_jacobians[k_a]) || (k_b >= 0 && variable_jacobians[k_b])) {
+    Eigen::RowVector3d d_a, d_b;
+    at.AntennaJacobians(states, &d_a, &d_b);
+    if (k_a >= 0 && variable_jacobians[k_a]) Eigen::Map<Eigen::RowVector3d>{variable_jacobians[k_a]} = d_a;
+    if (k_b >= 0 && variable_jacobians[k_b]) Eigen::Map<Eigen::RowVector3d>{variable_jacobians[k_b]} = d_b;
+  }
   return true;
 }
 

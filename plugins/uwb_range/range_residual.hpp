@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "kestrel/state_residual.hpp"
 #include "kestrel/variable.hpp"
@@ -19,6 +20,17 @@ class RangeResidual final : public StateResidual {
   int Dimension() const override { return 1; }
   int NumStates() const override { return anchor_ ? 1 : 2; }
   double inv_sigma() const { return inv_sigma_; }
+  /// The same range between other antennas (body frames, m).
+  RangeResidual WithAntennas(const Eigen::Vector3d& l_a, const Eigen::Vector3d& l_b) const {
+    RangeResidual r = *this;
+    r.l_a_ = l_a;
+    r.l_b_ = l_b;
+    return r;
+  }
+  const Eigen::Vector3d& antenna_a() const { return l_a_; }
+  const Eigen::Vector3d& antenna_b() const { return l_b_; }
+  /// d r / d l_a and d r / d l_b (1 x 3 each) at the states; l_b's is zero to an anchor.
+  void AntennaJacobians(const NavState* const* states, Eigen::RowVector3d* d_l_a, Eigen::RowVector3d* d_l_b) const;
   bool Evaluate(const NavState* const* states, double* residual,
                 double* const* jacobians) const override;
 
@@ -29,12 +41,25 @@ class RangeResidual final : public StateResidual {
   Eigen::Vector3d p_anchor_ = Eigen::Vector3d::Zero();
 };
 
-/// The same range with an unknown constant bias b (a vector variable of dim 1, m):
-/// the measured range is the true one plus b, r = (|...| + b - z) / sigma.
-class BiasedRangeResidual final : public VariableResidual {
+/// Which parts of a range are variables: a constant bias b (a vector of dim 1, m: the
+/// measured range is the true one plus b) and the antennas' lever arms l_a, l_b (vectors
+/// of dim 3, m, in their bodies' frames); -1: the part is the constant of the range.
+struct RangeVariables {
+  int bias = -1, antenna_a = -1, antenna_b = -1;
+  bool any() const { return bias >= 0 || antenna_a >= 0 || antenna_b >= 0; }
+  /// The ids present, in the order bias, antenna_a, antenna_b (VariableIds()).
+  std::vector<int> Ids() const;
+};
+
+/// The range with some of its parts as variables (RangeVariables):
+///   r = (|p_a + R_a l_a - p_b - R_b l_b| + b - z) / sigma,
+///   d r / d b = 1 / sigma,  d r / d l_a = u^T R_a / sigma,  d r / d l_b = -u^T R_b / sigma
+/// (u the unit vector from b's antenna to a's); the state Jacobians are the constant range's at
+/// the variables' values.
+class VariableRangeResidual final : public VariableResidual {
  public:
-  BiasedRangeResidual(RangeResidual range, int bias_variable)
-      : VariableResidual({bias_variable}), range_(std::move(range)) {}
+  VariableRangeResidual(RangeResidual range, RangeVariables variables)
+      : VariableResidual(variables.Ids()), range_(std::move(range)), v_(variables) {}
   int Dimension() const override { return 1; }
   int NumStates() const override { return range_.NumStates(); }
   bool Evaluate(const NavState* const* states, const double* const* variables, double* residual,
@@ -42,6 +67,7 @@ class BiasedRangeResidual final : public VariableResidual {
 
  private:
   RangeResidual range_;
+  RangeVariables v_;
 };
 
 }  // namespace kestrel::uwb_range

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <map>
 #include <random>
 #include <sstream>
@@ -25,6 +25,7 @@ namespace {
 struct Pose {
   double t;
   Eigen::Vector3d p;
+  Eigen::Quaterniond q;
 };
 
 std::vector<Pose> ReadTruth(const std::string& path) {
@@ -37,16 +38,17 @@ std::vector<Pose> ReadTruth(const std::string& path) {
     std::string c;
     std::vector<double> v;
     while (std::getline(ls, c, ',')) v.push_back(std::stod(c));
-    out.push_back({v[0], Eigen::Vector3d(v[1], v[2], v[3])});
+    out.push_back({v[0], Eigen::Vector3d(v[1], v[2], v[3]), Eigen::Quaterniond(v[7], v[4], v[5], v[6])});
   }
   return out;
 }
 
-Eigen::Vector3d At(const std::vector<Pose>& truth, double t) {
+/// The true position at t of the point at `lever` in the body frame (interpolated pose).
+Eigen::Vector3d At(const std::vector<Pose>& truth, double t, const Eigen::Vector3d& lever = Eigen::Vector3d::Zero()) {
   std::size_t i = 0;
   while (i + 2 < truth.size() && truth[i + 1].t <= t) ++i;
   const double a = (t - truth[i].t) / (truth[i + 1].t - truth[i].t);
-  return (1 - a) * truth[i].p + a * truth[i + 1].p;
+  return (1 - a) * truth[i].p + a * truth[i + 1].p + truth[i].q.slerp(a, truth[i + 1].q) * lever;
 }
 
 class RobustLoss : public ::testing::Test {
@@ -60,12 +62,13 @@ class RobustLoss : public ::testing::Test {
     std::mt19937 rng(99);
     std::normal_distribution<double> noise(0.0, 0.1);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (const char* set : {"clean", "outliers", "biased"}) {
+    for (const char* set : {"clean", "outliers", "biased", "antenna"}) {
       std::map<std::string, std::string> rows;  // stamp text -> the rows of the combined file
       for (int k = 0; k < 4; ++k) {
         std::string csv = "t,range\n";
         for (double t = truth.front().t + 0.025; t < truth.back().t; t += 0.05) {  // 20 Hz, between states
-          double z = (At(truth, t) - anchors[k]).norm() + noise(rng);
+          const bool antenna = std::string(set) == "antenna";
+          double z = (At(truth, t, antenna ? kAntenna : Eigen::Vector3d(Eigen::Vector3d::Zero())) - anchors[k]).norm() + noise(rng);
           const bool outlier = u(rng) < 0.1;
           if (std::string(set) == "outliers" && outlier) z += 2.0;
           if (std::string(set) == "biased") z += kBias[k];
@@ -133,8 +136,18 @@ class RobustLoss : public ::testing::Test {
     biased.replace(biased.find("estimator: {covariance: false}"), std::string("estimator: {covariance: false}").size(),
                    "estimator: {covariance: true}");  // the variables' sigmas
     test::WriteText(dir_->File("anchors_bias.yaml"), biased);
+    // The antenna's lever arm as a variable (set "antenna").
+    std::string lever = table;
+    lever.replace(lever.find("name: anchors_table\n"), std::string("name: anchors_table\n").size(),
+                  "name: anchors_lever\nvariables:\n  antenna: {type: vector, dim: 3, prior: {sigma: 1.0}}\n");
+    lever.replace(lever.find("estimator: {covariance: false}"), std::string("estimator: {covariance: false}").size(),
+                  "estimator: {covariance: true}");
+    lever.replace(lever.find("sigma: 0.1, anchors:"), std::string("sigma: 0.1, anchors:").size(),
+                  "sigma: 0.1, antenna_a_from: antenna, anchors:");
+    test::WriteText(dir_->File("anchors_lever.yaml"), lever);
   }
   static constexpr double kBias[4] = {0.3, -0.2, 0.1, 0.4};  ///< m, per anchor (set "biased")
+  static const Eigen::Vector3d kAntenna;                     ///< m, UAV frame (set "antenna")
   static void TearDownTestSuite() { delete dir_; }
 
   /// Positions of a run's trajectory_uav.tum, by stamp text.
@@ -163,6 +176,7 @@ class RobustLoss : public ::testing::Test {
 };
 test::TempDir* RobustLoss::dir_ = nullptr;
 constexpr double RobustLoss::kBias[4];
+const Eigen::Vector3d RobustLoss::kAntenna(0.3, -0.2, 0.5);
 
 TEST_F(RobustLoss, KeepsTenPercentNonLineOfSightOutliersHarmless) {
   const double clean = Rms("clean", "clean", "");
@@ -272,10 +286,48 @@ TEST_F(RobustLoss, RangeBiasesAreEstimatedAsVariables) {
   const long peak = f["estimator"]["graph"]["peak_factors"], total = f["total_factors"];
   RecordProperty("fixed_lag_peak_factors", std::to_string(peak));
   EXPECT_LT(peak, total / 4) << "peak " << peak << " of " << total;
+  // Their 1-sigma is the last update's marginal, given every range: the batch's, nearly.
   for (int k = 0; k < 4; ++k) {
-    const double value = f["variables"]["bias_a" + std::to_string(k)]["value"][0];
+    const auto& v = f["variables"]["bias_a" + std::to_string(k)];
+    const double value = v["value"][0];
     EXPECT_NEAR(value, kBias[k], 0.1) << "fixed-lag bias_a" << k;
+    ASSERT_TRUE(v["sigma"].is_array()) << v.dump();
+    const double sigma = v["sigma"][0], batch = s["variables"]["bias_a" + std::to_string(k)]["sigma"][0];
+    RecordProperty("fixed_lag_sigma_a" + std::to_string(k), std::to_string(sigma) + " (batch " + std::to_string(batch) + ")");
+    EXPECT_GT(sigma, 0.5 * batch) << "bias_a" << k;
+    EXPECT_LT(sigma, 2.0 * batch) << "bias_a" << k;
+    EXPECT_LT(std::abs(value - kBias[k]), 3 * sigma) << "fixed-lag bias_a" << k << ": " << value << " +- " << sigma;
   }
+}
+
+// Issue 11: the UAV's antenna 0.6 m from its origin, its mounting unknown. Ignored, the track
+// is the antenna's; estimated (antenna_a_from:), the lever arm is recovered within 3 sigma as
+// the UAV turns, and the track is the body's.
+TEST_F(RobustLoss, AnAntennaLeverArmIsEstimatedAsAVariable) {
+  const double clean = Rms("lclean", "clean", "", "anchors_table.yaml");
+  const double ignored = Rms("lever_ignored", "antenna", "", "anchors_table.yaml");
+  const double estimated = Rms("lever_estimated", "antenna", "", "anchors_lever.yaml");
+  RecordProperty("clean_rms_m", std::to_string(clean));
+  RecordProperty("lever_ignored_rms_m", std::to_string(ignored));
+  RecordProperty("lever_estimated_rms_m", std::to_string(estimated));
+  EXPECT_GT(ignored, 2 * clean);
+  EXPECT_LT(estimated, 0.5 * ignored);
+  auto s = nlohmann::json::parse(test::ReadText(dir_->File("out_lever_estimated/summary.json")));
+  const auto& v = s["variables"]["antenna"];
+  ASSERT_TRUE(v["sigma"].is_array()) << v.dump();
+  for (int k = 0; k < 3; ++k) {
+    const double value = v["value"][k], sigma = v["sigma"][k];
+    RecordProperty("antenna_" + std::to_string(k), std::to_string(value) + " +- " + std::to_string(sigma));
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_LT(sigma, 0.1);
+    EXPECT_LT(std::abs(value - kAntenna[k]), 3 * sigma) << "axis " << k << ": " << value << " +- " << sigma;
+  }
+  // A constant antenna beside the variable is refused at the key.
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " validate " + dir_->File("anchors_lever.yaml") +
+                            " --set data.dir=" + dir_->File("antenna") + " --set 'factors.uwb.antenna_a=[0, 0, 0.1]'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("factors.uwb.antenna_a_from: the antenna's lever arm is the variable's: give no antenna_a "
+                          "as well"), std::string::npos) << r.output;
 }
 
 TEST_F(RobustLoss, BadVariablesAreClearErrorsAllAtOnce) {

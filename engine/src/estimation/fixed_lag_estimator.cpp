@@ -120,6 +120,22 @@ void FixedLagEstimator::RecordNewest(EstimatorHost& host) {
   }
 }
 
+void FixedLagEstimator::RecordVariableSigmas(EstimatorHost& host) {
+  Graph& g = host.graph();
+  const Eigen::MatrixXd& P = smoother_.NewestCovariance();
+  const auto& offsets = smoother_.NewestVariableOffsets();
+  auto& out = host.report().variable_sigmas;
+  out.assign(static_cast<std::size_t>(g.NumVariables()), {});
+  if (P.size() == 0) return;
+  for (int id = 0; id < g.NumVariables(); ++id) {
+    GraphVariable& v = g.variable(id);
+    const auto it = offsets.find(v.value.data());
+    if (it == offsets.end()) continue;  // fixed, or in no factor
+    for (int i = 0; i < v.info.dim; ++i)
+      out[id].push_back(std::sqrt(std::max(0.0, P(it->second + i, it->second + i))));
+  }
+}
+
 void FixedLagEstimator::Retire(EstimatorHost& host) {
   std::vector<int> end(host.graph().NumBodies());
   for (int b = 0; b < host.graph().NumBodies(); ++b) end[b] = smoother_.FirstLive(b);
@@ -137,7 +153,10 @@ void FixedLagEstimator::Finish(EstimatorHost& host) {
                                 {"marginalize", t.marginalize}, {"relinearize", relinearize_seconds_}};
   rep.update_iterations = t.iterations;
   rep.late_factors += smoother_.dropped_factors();
-  if (covariance_) host.health().CheckCovariance(smoother_.covariance_error());
+  if (covariance_) {
+    host.health().CheckCovariance(smoother_.covariance_error());
+    RecordVariableSigmas(host);
+  }
   host.health().CheckInstances(host.all_stats());
   host.health().CheckFit(host.all_stats(), host.graph().TangentDimension());
   host.health().Finish();

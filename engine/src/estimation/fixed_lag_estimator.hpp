@@ -38,6 +38,8 @@ class FixedLagEstimator final : public Estimator {
   void Update(EstimatorHost& host, Time stamp);
   /// The newest state of each body, as estimated now, to the real-time trajectory.
   void RecordNewest(EstimatorHost& host);
+  /// The variables' 1-sigma from the last update's marginal (options.covariance).
+  void RecordVariableSigmas(EstimatorHost& host);
   /// The marginalised states leave the graph (to the outputs).
   void Retire(EstimatorHost& host);
 

@@ -345,8 +345,10 @@ void FixedLagSmoother::Finish(Graph& graph, const LeaveFn& on_leave) {
 void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {
   newest_cov_.resize(0, 0);
   newest_cov_offsets_.clear();
+  newest_variable_offsets_.clear();
   cov_error_.clear();
-  // Columns: every window state in time order, each body's newest state last.
+  // Columns: every window state in time order, then the variables and each
+  // body's newest state (the trailing block, whose marginal is wanted).
   struct Col {
     Time stamp;
     int body;
@@ -378,12 +380,13 @@ void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {
     }
   };
   for (const auto& c : order) place(c);
+  const int tail_start = n;
   for (const auto& [data, bi] : variable_blocks_) {  // the variables are in every window
     if (bi.tangent == 0) continue;
+    newest_variable_offsets_[data] = n - tail_start;
     column[data] = n;
     n += bi.tangent;
   }
-  const int tail_start = n;
   for (const auto& c : tail) {
     newest_cov_offsets_[c.body] = n - tail_start;
     place(c);
@@ -428,7 +431,8 @@ void FixedLagSmoother::ComputeNewestCovariance(Graph& graph) {
   }
   const Eigen::VectorXd D = ldlt.vectorD().tail(t);
   if (!(D.array() > 0).all() || !D.allFinite()) {
-    cov_error_ = "the window's information is not positive definite (some direction of the newest state is not observed)";
+    cov_error_ = "the window's information is not positive definite (some direction of the newest state or of a "
+                 "variable is not observed)";
     return;
   }
   // The trailing block of the unit lower factor (its strict lower part is stored).

@@ -83,12 +83,16 @@ class FixedLagSmoother {
   std::size_t NextFactor() const { return next_factor_; }
 
   /// After an update with options.covariance: the joint tangent covariance
-  /// of every body's newest state, in body order (15 columns per body; a
-  /// position-only body contributes 3, its position), at the offsets of
-  /// NewestCovarianceOffsets() (per body; -1: no state). Empty when it could
-  /// not be computed (message in covariance_error()).
+  /// of the variables beyond the states and every body's newest state (15
+  /// columns per body; a position-only body contributes 3, its position), at
+  /// the offsets of NewestCovarianceOffsets() (per body; -1: no state) and
+  /// NewestVariableOffsets() (per estimated variable's block, its tangent
+  /// columns). It is the marginal given everything up to the update: the
+  /// window's factors and the prior of what left it. Empty when it could not
+  /// be computed (message in covariance_error()).
   const Eigen::MatrixXd& NewestCovariance() const { return newest_cov_; }
   const std::vector<int>& NewestCovarianceOffsets() const { return newest_cov_offsets_; }
+  const std::map<const double*, int>& NewestVariableOffsets() const { return newest_variable_offsets_; }
   const std::string& covariance_error() const { return cov_error_; }
 
   /// Index of the newest state of `body` that the last update estimated
@@ -152,6 +156,7 @@ class FixedLagSmoother {
   std::set<Time> epochs_;  ///< the newest distinct epoch stamps (at most min_epochs kept)
   Eigen::MatrixXd newest_cov_;
   std::vector<int> newest_cov_offsets_;
+  std::map<const double*, int> newest_variable_offsets_;
   std::string cov_error_;
   Timing timing_;
   long marginalized_states_ = 0;

@@ -53,7 +53,7 @@ struct VariableEstimate {
 struct RunReport {
   std::vector<VariableEstimate> variables;  ///< every declared variable, in file order
   /// Per variable (graph id): 1-sigma per tangent axis from the batch's marginal
-  /// covariance (empty: not computed, fixed, or fixed-lag).
+  /// covariance, or a fixed-lag run's last update (empty: not computed, or fixed).
   std::vector<std::vector<double>> variable_sigmas;
   std::string estimator;  ///< "batch" or "fixed_lag"
   std::vector<SolveReport> solves;  ///< the final (batch) solves
