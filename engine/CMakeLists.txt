@@ -41,6 +41,7 @@ add_library(kestrel SHARED
   src/evaluation/truth_track.cpp
   src/io/atomic_file.cpp
   src/io/output_lock.cpp
+  src/io/output_stage.cpp
   src/io/run_outputs.cpp
   src/io/trajectory_archive.cpp
   src/util/find_program.cpp

@@ -52,6 +52,7 @@ kestrel_test(engine_tests
   engine/flag_agreement_test.cpp
   engine/variable_prior_test.cpp
   engine/variable_request_test.cpp
+  engine/output_stage_test.cpp
   LIBS kestrel::testing)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.

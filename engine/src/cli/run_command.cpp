@@ -8,6 +8,7 @@
 #include "estimation/solution_health.hpp"
 #include "estimation/session.hpp"
 #include "io/output_lock.hpp"
+#include "io/output_stage.hpp"
 #include "io/run_outputs.hpp"
 #include "pipeline/pipeline.hpp"
 
@@ -40,31 +41,27 @@ int Run(const RunOptions& o) {
   {
     Session session(p);
     session.Prepare();  // set-up checks before anything is written
+    CheckOutputLocation(dir);    // read-only or full: refused now, not at the end
     const OutputLock lock(dir);  // one run per folder (io/output_lock.hpp)
-    // The resolved pipeline is written before the run, so that a failed run
-    // keeps it, but under a pending name until the run has ended (done or
-    // failed): a run killed on its way leaves the outputs of the run before
-    // it together with that run's pipeline.resolved.yaml.
-    const std::string resolved = (std::filesystem::path(dir) / "pipeline.resolved.yaml").string();
-    const std::string pending = WriteResolvedPipeline(p, dir, "pipeline.resolved.yaml.pending");
-    auto promote = [&] {
-      std::error_code ec;
-      std::filesystem::rename(pending, resolved, ec);
-      if (ec) throw Error(resolved + ": cannot rename " + pending + " to it: " + ec.message());
-    };
+    // Every output goes to a stage inside the folder and moves in when the
+    // run has ended (io/output_stage.hpp): a run killed at any moment leaves
+    // the folder holding the previous run's files, all of them, and only them.
+    OutputStage stage(dir);
+    const std::string staged = stage.path();
+    WriteResolvedPipeline(p, staged, "pipeline.resolved.yaml");
     if (!o.quiet) spdlog::info("running pipeline '{}' ({}), estimator {}", p.name, o.pipeline, p.estimator.String("type"));
-    session.StreamOutputsTo(dir);  // trajectories written as their states become final
+    session.StreamOutputsTo(staged);  // trajectories written as their states become final
     try {
       session.Run();
-      files = WriteRunOutputs(session, dir);
+      files = WriteRunOutputs(session, staged);
     } catch (...) {
-      try {
-        promote();
-      } catch (const std::exception&) {  // the run's own error is the one to report
-      }
+      // A failed run leaves the previous run's outputs as they were, and its
+      // own resolved pipeline beside them under a name of its own.
+      stage.Abandon("pipeline.resolved.yaml", "pipeline.failed.yaml");
       throw;
     }
-    promote();
+    files.insert(files.begin(), (std::filesystem::path(staged) / "pipeline.resolved.yaml").string());
+    files = stage.Commit(files, {"pipeline.failed.yaml"});
     const RunReport& r = session.report();
     if (!o.quiet) {
       long factors = 0;
@@ -89,7 +86,6 @@ int Run(const RunOptions& o) {
     warnings = h.findings().size();
   }
   std::cout << "outputs in " << std::filesystem::absolute(dir).lexically_normal().string() << ":\n";
-  std::cout << "  " << (std::filesystem::path(dir) / "pipeline.resolved.yaml").string() << "\n";
   for (const auto& f : files) std::cout << "  " << f << "\n";
   if (status == "diverged") {
     std::cerr << "error: the estimate diverged (see the health messages above and summary.json's health section); "
