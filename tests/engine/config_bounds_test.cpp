@@ -68,6 +68,32 @@ TEST(ConfigBounds, DirectoryFifoAndDeviceAreNotYamlFiles) {
             std::string::npos);
 }
 
+TEST(ConfigBounds, ExtendsDepthAndFileCountAreBounded) {
+  test::TempDir dir;
+  // A chain of 20 files, each extending the next.
+  for (int i = 0; i < 20; ++i)
+    test::WriteText(dir.File("c" + std::to_string(i) + ".yaml"),
+                    "k" + std::to_string(i) + ": 1\n" + (i < 19 ? "extends: c" + std::to_string(i + 1) + ".yaml\n" : ""));
+  std::string e = ErrorOf([&] { LoadWithExtends(dir.File("c0.yaml")); });
+  EXPECT_NE(e.find("c16.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("extends nested more than 16 files deep (a limit)"), std::string::npos) << e;
+  // 16 deep is fine.
+  EXPECT_EQ(ErrorOf([&] { LoadWithExtends(dir.File("c4.yaml")); }), "(no error)");
+  // Lists of bases that extend lists of bases: 10 x 10 x 10 reads, refused early.
+  test::WriteText(dir.File("leaf.yaml"), "x: 1\n");
+  std::string l1 = "extends: [", l2 = "extends: [";
+  for (int i = 0; i < 10; ++i) {
+    l1 += std::string(i ? ", " : "") + "l2.yaml";
+    l2 += std::string(i ? ", " : "") + "leaf.yaml";
+  }
+  test::WriteText(dir.File("l1.yaml"), l1 + "]\n");
+  test::WriteText(dir.File("l2.yaml"), l2 + "]\n");
+  test::WriteText(dir.File("top.yaml"), "extends: [l1.yaml, l1.yaml, l1.yaml]\n");
+  e = ErrorOf([&] { LoadWithExtends(dir.File("top.yaml")); });
+  EXPECT_NE(e.find("extends that read more than 64 files (counting a file each time it is named; a limit)"),
+            std::string::npos) << e;
+}
+
 TEST(ConfigBounds, AFileLargerThanTheLimitIsRefusedUnread) {
   test::TempDir dir;
   test::WriteText(dir.File("big.yaml"), "# " + std::string(kMaxFileBytes, 'x') + "\nkestrel: 1\n");

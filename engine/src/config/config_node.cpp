@@ -215,8 +215,15 @@ void DeepMerge(Node& base, const Node& overlay) {
 }
 
 namespace {
-Node LoadRecursive(const std::string& path, std::vector<std::string>& stack) {
+Node LoadRecursive(const std::string& path, std::vector<std::string>& stack, int& loads) {
   std::string canonical = fs::weakly_canonical(fs::absolute(path)).string();
+  if (static_cast<int>(stack.size()) >= kMaxExtendsDepth)
+    throw ConfigError(SourceLocation{path}, "extends",
+                      "extends nested more than " + std::to_string(kMaxExtendsDepth) + " files deep (a limit)");
+  if (++loads > kMaxExtendsFiles)
+    throw ConfigError(SourceLocation{path}, "extends",
+                      "extends that read more than " + std::to_string(kMaxExtendsFiles) +
+                          " files (counting a file each time it is named; a limit)");
   for (const auto& s : stack)
     if (s == canonical) {
       std::string chain;
@@ -249,7 +256,7 @@ Node LoadRecursive(const std::string& path, std::vector<std::string>& stack) {
     if (!fs::is_regular_file(status))
       throw ConfigError(b->where, "extends",
                         (fs::is_directory(status) ? "a directory, not a YAML file: " : "not a regular file (a FIFO or device): ") + base_path);
-    Node base = LoadRecursive(base_path, stack);
+    Node base = LoadRecursive(base_path, stack, loads);
     DeepMerge(merged, base);
   }
   stack.pop_back();
@@ -262,7 +269,8 @@ Node LoadRecursive(const std::string& path, std::vector<std::string>& stack) {
 
 Node LoadWithExtends(const std::string& path) {
   std::vector<std::string> stack;
-  return LoadRecursive(path, stack);
+  int loads = 0;
+  return LoadRecursive(path, stack, loads);
 }
 
 void ApplyOverride(Node& root, const std::string& assignment) {

@@ -52,6 +52,8 @@ struct Node::Entry {
 constexpr long kMaxValues = 100000;            ///< values after expanding aliases
 constexpr int kMaxDepth = 64;                   ///< nesting of mappings and lists
 constexpr std::size_t kMaxFileBytes = 8u << 20;  ///< 8 MiB
+constexpr int kMaxExtendsDepth = 16;            ///< files in one chain of extends
+constexpr int kMaxExtendsFiles = 64;            ///< files read for one pipeline (a file named twice counts twice)
 
 /// Parses YAML text; `file` names it in locations. Throws ConfigError on
 /// syntax errors, on a key given twice in one mapping, and past the bounds.
