@@ -90,6 +90,8 @@ if(TARGET rosbag_source)
     NO_DEFAULT_PATH DOC "robot_localization test1.bag, for the rosbag data source tests")
   kestrel_test(rosbag_tests
     plugins/rosbag_source_test.cpp
+    plugins/bag_format_check_test.cpp
+    ${PLUGIN_DIR}/rosbag_source/bag_format_check.cpp
     LIBS kestrel_rosbag_deps
     INCLUDES ${PLUGIN_DIR})
   add_dependencies(rosbag_tests rosbag_source)

@@ -91,10 +91,16 @@ a value or covariance, a message that does not decode, a configured topic with n
 
 **Damaged bags.** librosbag trusts its input: corrupted bytes crashed it (a SEGV in
 `Bag::readHeaderFromBuffer`, a heap overflow in `ros::Header::parse` under `Bag::open`). Before
-opening a bag, the source therefore reads every message of it once in a child process (`fork`):
-a crash there, or a message that claims more bytes than the whole file, is an error naming the
-file ('a corrupt ROS bag: reading it crashes librosbag (signal 11, ...)'). It costs one more
-read of the bag (`kestrel validate` of a 20 MB bag: 0.5 s in all).)";
+librosbag opens a bag, the source walks the bag's records itself (`bag_format_check.cpp`, the
+file mapped, not read into memory): every record's header and data length must fit in the
+file or its chunk, every header field in its header (`name=value`), the fixed-size fields must
+have their size, and the bag header's index position, each chunk info's chunk position and
+each index entry's offset must point at a record of the right kind. A defect is an error
+naming the file and the byte ('not a valid ROS bag: a chunk record header of 4294967280 bytes
+runs past the end at byte 4117'). Inside compressed chunks (bz2, lz4) the walk does not see;
+for a bag that has them the source also reads every message once in a child process
+(`fork`): a crash there is an error naming the file ('a corrupt ROS bag: reading it crashes
+librosbag (signal 11, ...)'), at the cost of one more read of the bag.)";
   std::vector<std::string> types;
   for (const auto& t : kestrel::MeasurementTypes()) types.push_back(t.name);
   std::vector<std::string> fields;

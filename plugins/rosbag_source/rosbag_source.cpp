@@ -16,6 +16,7 @@
 #include <queue>
 #include <set>
 
+#include "bag_format_check.hpp"
 #include "kestrel/error.hpp"
 #include "ros_messages.hpp"
 
@@ -32,7 +33,9 @@ std::string Join(const std::vector<std::string>& v, const std::string& sep = ", 
 /// Reads every message of the bag in a child process before the source
 /// opens it: librosbag trusts its input, and corrupted bytes crashed it (a
 /// SEGV in Bag::readHeaderFromBuffer, a heap overflow in ros::Header::parse
-/// under Bag::open). In a child, a crash is an error naming the file. An
+/// under Bag::open). CheckBagFormat() checks the record structure of the
+/// whole bag, but not inside compressed chunks; for a bag that has them, this
+/// runs as well. In a child, a crash is an error naming the file. An
 /// exception in the child is left to the source's own open and reads, which
 /// report it with their context.
 void ProbeBag(const std::string& path) {
@@ -285,7 +288,9 @@ RosbagSource::RosbagSource(const SourceSetup& setup) : impl_(std::make_unique<Im
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) p.Fail("file", "file not found: " + I.path);
   if (!std::filesystem::is_regular_file(file, ec)) p.Fail("file", "not a file: " + I.path);
-  ProbeBag(I.path);
+  // The record structure first (every length and offset librosbag would trust);
+  // the chunks this walk cannot see into (compressed) are read once in a child.
+  if (CheckBagFormat(I.path).compressed_chunks > 0) ProbeBag(I.path);
   try {
     I.bag.open(I.path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {

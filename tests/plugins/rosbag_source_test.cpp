@@ -416,11 +416,12 @@ TEST_F(RosbagSourceTest, BadBagsAreDataErrorsNotCrashes) {
   const std::string yaml = "file: x.bag\ntopics:\n  /imu: {type: imu}\n";
   test::WriteText(dir_.File("x.bag"), "this is not a bag\n");
   std::string e = ErrorOf(yaml);
-  EXPECT_NE(e.find(dir_.File("x.bag") + ": not a readable ROS bag"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir_.File("x.bag") + ": not a valid ROS bag: the file does not start with \"#ROSBAG V2.0\""),
+            std::string::npos) << e;
 
   test::WriteText(dir_.File("x.bag"), "");
   e = ErrorOf(yaml);
-  EXPECT_NE(e.find(dir_.File("x.bag") + ": not a readable ROS bag"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir_.File("x.bag") + ": not a valid ROS bag"), std::string::npos) << e;
 
   // Truncated to half its size (the index at the end is gone).
   WriteAllTypesBag(dir_.File("all.bag"));
