@@ -11,6 +11,7 @@ endif()
 
 option(KESTREL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(KESTREL_BUILD_BENCHMARKS "Build the micro-benchmarks (needs Google Benchmark: libbenchmark-dev)" ON)
+option(KESTREL_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/kestrel, lib/libkestrel.so,

@@ -1,6 +1,7 @@
 include(GoogleTest)
 
 add_subdirectory(test_plugins)
+add_subdirectory(fuzz)
 
 add_library(kestrel_test_support STATIC support/test_support.cpp support/small_solve.cpp support/open_source.cpp)
 target_include_directories(kestrel_test_support PUBLIC support)

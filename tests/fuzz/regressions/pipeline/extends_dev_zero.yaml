@@ -1,0 +1,4 @@
+extends: base.yaml
+name: x
+#--- base
+extends: [/dev/zero]
