@@ -54,7 +54,8 @@ kestrel_test(engine_tests
   engine/variable_prior_test.cpp
   engine/variable_request_test.cpp
   engine/output_stage_test.cpp
-  LIBS kestrel::testing)
+  engine/value_bounds_test.cpp
+  LIBS kestrel::testing kestrel_uav_ugv_sim_io)
 
 # Plugin internals are tested by compiling the plugin's sources into the test.
 set(PLUGIN_DIR ${PROJECT_SOURCE_DIR}/plugins)

@@ -15,9 +15,9 @@ ParamSchema UgvSchema() {
   ParamSchema path;
   path.Double("a", "m", "half-length of the eight along x").Default(6.0).Min(0, false);
   path.Double("b", "m", "half-width of the eight along y").Default(3.0).Min(0, false);
-  path.Double("period", "s", "time for one full eight").Default(60.0).Min(0, false);
+  path.Double("period", "s", "time for one full eight").Default(60.0).Min(0, false).Max(86400);
   ParamSchema odom;
-  odom.Double("rate_hz", "Hz", "odometry rate").Default(10.0).Min(0, false);
+  odom.Double("rate_hz", "Hz", "odometry rate").Default(10.0).Min(1e-3).Max(1000);
   odom.Double("sigma", "m", "white position noise per axis").Default(0.02).Min(0);
   odom.Double("drift_rw", "m/sqrt(s)", "horizontal position drift, random walk").Default(0.01).Min(0);
   odom.Double("drift_rw_z", "m/sqrt(s)", "vertical position drift, random walk").Default(0.002).Min(0);
@@ -34,7 +34,7 @@ ParamSchema UgvSchema() {
 ParamSchema UavSchema() {
   ParamSchema takeoff;
   takeoff.Double("start", "s", "take-off begins").Default(1.0).Min(0);
-  takeoff.Double("duration", "s", "climb time (0: airborne from the start)").Default(4.0).Min(0);
+  takeoff.Double("duration", "s", "climb time (0: airborne from the start)").Default(4.0).Min(0).Max(86400);
   takeoff.Double("ground_height", "m", "height above the path plane before take-off (the UGV's deck)")
       .Default(0.3);
   ParamSchema hover;
@@ -53,7 +53,7 @@ ParamSchema UavSchema() {
 
 ParamSchema ImuSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "sample rate").Default(200.0).Min(0, false);
+  s.Double("rate_hz", "Hz", "sample rate").Default(200.0).Min(1e-3).Max(10000);
   s.Double("accel_noise", "m/s^2/sqrt(Hz)", "accelerometer white-noise density").Default(0.02).Min(0);
   s.Double("gyro_noise", "rad/s/sqrt(Hz)", "gyroscope white-noise density").Default(0.002).Min(0);
   s.Double("accel_bias_rw", "m/s^3/sqrt(Hz)", "accelerometer bias random walk").Default(1e-4).Min(0);
@@ -69,7 +69,7 @@ ParamSchema ImuSchema() {
 
 ParamSchema LidarSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "scan rate").Default(10.0).Min(0, false);
+  s.Double("rate_hz", "Hz", "scan rate").Default(10.0).Min(1e-3).Max(1000);
   s.Double("sigma", "m", "detection (segment centroid) noise per axis").Default(0.05).Min(0);
   s.Vector("mount", 3, "m", "LiDAR position in the UGV body frame").Default({0, 0, 0.5});
   s.Enum("visibility", {"field_of_view", "windows"},
@@ -90,7 +90,7 @@ ParamSchema LidarSchema() {
 
 ParamSchema UwbSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "ranging rate").Default(20.0).Min(0, false);
+  s.Double("rate_hz", "Hz", "ranging rate").Default(20.0).Min(1e-3).Max(1000);
   s.Double("sigma", "m", "line-of-sight range noise").Default(0.1).Min(0);
   s.Double("nlos_probability", "", "chance that a range is non-line-of-sight").Default(0.02).Min(0).Max(1);
   s.Double("nlos_bias_mean", "m", "mean of the exponential positive NLOS bias").Default(0.5).Min(0);
@@ -101,14 +101,14 @@ ParamSchema UwbSchema() {
 
 ParamSchema RateSigmaSchema(double rate, double sigma, const std::string& unit, const std::string& what) {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "sample rate").Default(rate).Min(0, false);
+  s.Double("rate_hz", "Hz", "sample rate").Default(rate).Min(1e-3).Max(1000);
   s.Double("sigma", unit, what).Default(sigma).Min(0);
   return s;
 }
 
 ParamSchema HoverFlagSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "report rate").Default(10.0).Min(0, false);
+  s.Double("rate_hz", "Hz", "report rate").Default(10.0).Min(1e-3).Max(1000);
   s.Double("latency", "s", "the report at t gives the autopilot's mode at t - latency").Default(0.3).Min(0);
   s.Double("false_rate", "", "chance that a report is wrong (flipped)").Default(0.005).Min(0).Max(1);
   return s;
@@ -139,14 +139,14 @@ std::vector<HoverScenario::Window> Pairs(const Params& p, const std::string& nam
 ParamSchema ScenarioSchema() {
   ParamSchema s;
   s.Int("seed", "", "random seed (kestrel simulate --seed overrides)").Default(1).Min(0);
-  s.Double("duration", "s", "length of the run").Default(150.0).Min(0, false);
+  s.Double("duration", "s", "length of the run").Default(150.0).Min(0, false).Max(86400);
   s.Double("pattern_period", "s",
            "a longer run repeats the flight pattern: uav.hover.windows and lidar.windows recur "
            "every pattern_period s (0: they happen once)")
-      .Default(150.0).Min(0);
+      .Default(150.0).Min(0).Max(86400);
   s.Double("start_time", "s", "the data clock's stamp of the first sample").Default(100.0).Min(0);
   s.Double("gravity", "m/s^2", "gravity magnitude (world z up)").Default(9.81).Min(0, false);
-  s.Double("truth_rate_hz", "Hz", "motion-capture truth rate, both vehicles").Default(100.0).Min(0, false);
+  s.Double("truth_rate_hz", "Hz", "motion-capture truth rate, both vehicles").Default(100.0).Min(1e-3).Max(10000);
   s.Struct("ugv", UgvSchema(), "the ground robot");
   s.Struct("uav", UavSchema(), "the quadcopter's flight");
   s.Struct("imu", ImuSchema(), "the UAV's IMU (body frame = IMU frame)");

@@ -47,7 +47,7 @@ first measurement is kept (a stamp up to 1 % of the period early counts for its 
 a 10 Hz stream decimated to 1 Hz keeps the samples nearest whole seconds despite jitter);
 `every: n`: the first of every n measurements. Dropped ones are counted (`decimated`).
 Any measurement type.)";
-  d.schema.Double("rate_hz", "Hz", "the output rate").Min(0, false).Max(1e6).Optional();
+  d.schema.Double("rate_hz", "Hz", "the output rate").Min(1e-3).Max(1e6).Optional();
   d.schema.Int("every", "", "keep every n-th measurement").Min(1).Max(1000000000).Optional();
   d.make_stream = [](const kestrel::StreamSetup& s) { return std::make_unique<Decimate>(s); };
   return d;

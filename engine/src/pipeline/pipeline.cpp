@@ -147,7 +147,7 @@ ParamSchema GateSchema() {
 
 ParamSchema StatesSchema() {
   ParamSchema s;
-  s.Double("rate_hz", "Hz", "states at this fixed rate, from the first motion measurement").Min(0, false).Max(10000).Optional();
+  s.Double("rate_hz", "Hz", "states at this fixed rate, from the first motion measurement").Min(1e-3).Max(10000).Optional();
   s.String("follow", "one state at each state time of that body").Optional();
   return s;
 }
