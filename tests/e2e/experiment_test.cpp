@@ -95,6 +95,14 @@ TEST(Experiment, AKilledExperimentResumesSkippingFinishedRuns) {
   EXPECT_EQ(test::ReadText(dir.File("out/metrics.csv")).find("failed"), std::string::npos);
   auto again = test::RunCommand(cmd);
   EXPECT_NE(again.output.find("resuming: 4 finished run(s) kept"), std::string::npos) << again.output;
+  // The same experiment uninterrupted: the tables and metrics byte for byte.
+  auto whole = test::RunCommand(std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") + " -j 2 -o " +
+                                dir.File("whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  for (const char* f : {"metrics.csv", "tables/rms.md", "tables/rms.csv", "tables/rms.tex", "tables/max.md",
+                        "tables/max.csv", "tables/max.tex"})
+    EXPECT_EQ(test::ReadText(dir.File(std::string("out/") + f)), test::ReadText(dir.File(std::string("whole/") + f)))
+        << f << " of the killed and resumed experiment differs from the uninterrupted one's";
 }
 
 // Killed with SIGKILL (no clean-up possible) while its simulators run: they
