@@ -6,7 +6,14 @@
 #   scripts/sanitize.sh [ctest arguments...]     e.g. scripts/sanitize.sh -R config
 # Environment: KESTREL_ASAN_BUILD_DIR (build folder), KESTREL_ASAN_JOBS (build
 # and ctest parallelism, default 2), KESTREL_ASAN_BUILD_TYPE (default
-# RelWithDebInfo).
+# RelWithDebInfo; CI's subset: None with KESTREL_ASAN_EXTRA_FLAGS=-O1, no debug
+# information, which builds about twice as fast), KESTREL_ASAN_TARGETS (build only these targets, with what
+# they depend on; default all: give the matching ctest -R).
+#
+# CI runs a subset (scripts/test.sh, docs/reliability.md section 6): the fuzz
+# corpora replays (pipeline loader with extends and overrides, CSV, bag,
+# experiment file), the figures smoke test (simulator, runs, figure script)
+# and the schema check of the shipped configs.
 #
 # Every target of the project (engine, CLI, simulators, bundled plugins, test
 # plugins, tests) gets the same flags, so the plugins that Boost.DLL dlopen()s
@@ -25,7 +32,7 @@ if [ "$(realpath -m "$build")" = "$(realpath -m build)" ]; then
   exit 2
 fi
 
-san_flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+san_flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined ${KESTREL_ASAN_EXTRA_FLAGS:-}"
 link_flags="-fsanitize=address,undefined"
 
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="$build_type" \
@@ -33,7 +40,12 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="$build_type" \
   -DCMAKE_EXE_LINKER_FLAGS="$link_flags" \
   -DCMAKE_SHARED_LINKER_FLAGS="$link_flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$link_flags"
-cmake --build "$build" -j "$jobs"
+if [ -n "${KESTREL_ASAN_TARGETS:-}" ]; then
+  # shellcheck disable=SC2086  # a list of target names
+  cmake --build "$build" -j "$jobs" --target ${KESTREL_ASAN_TARGETS}
+else
+  cmake --build "$build" -j "$jobs"
+fi
 
 # Any report fails the test. detect_leaks=1 with the documented third-party
 # suppressions only (scripts/lsan.supp).
