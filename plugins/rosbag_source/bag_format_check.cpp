@@ -45,6 +45,7 @@ class Checker {
     std::vector<std::uint64_t> chunk_infos;  // chunk positions named by chunk info records
     while (at < b_.size()) {
       Record r = ReadRecord(at, b_.size(), "record");
+      record_starts_.insert(at);  // top-level only: index_pos must name one of these
       ++s_.records;
       if (first && r.op != kBagHeader) Fail(at, "the first record is not the bag header (op " + Hex(r.op) + ")");
       switch (r.op) {
@@ -124,7 +125,6 @@ class Checker {
     const auto op = r.fields.find("op");
     if (op == r.fields.end() || op->second.size() != 1) Fail(at, std::string("a ") + what + " without a one-byte op field");
     r.op = static_cast<std::uint8_t>(op->second[0]);
-    record_starts_.insert(at);
     return r;
   }
 

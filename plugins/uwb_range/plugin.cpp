@@ -20,12 +20,12 @@ class UwbRange final : public kestrel::FactorPlugin {
         has_anchor_(s.params.Has("anchor")) {
     if (has_anchor_) anchor_ = s.params.Vector3("anchor");
     if (s.params.Has("bias")) variables_.bias = s.Variable("bias", kestrel::VariableKind::kVector, 1).id;
-    for (const auto& [key, constant, id] :
-         {std::tuple{"antenna_a_from", &l_a_, &variables_.antenna_a}, std::tuple{"antenna_b_from", &l_b_, &variables_.antenna_b}}) {
+    for (const auto& [key, fixed, constant, id] :
+         {std::tuple{"antenna_a_from", "antenna_a", &l_a_, &variables_.antenna_a},
+          std::tuple{"antenna_b_from", "antenna_b", &l_b_, &variables_.antenna_b}}) {
       if (!s.params.Has(key)) continue;
-      const std::string fixed = std::string(key).substr(0, 9);
       if (constant->squaredNorm() > 0)
-        s.params.Fail(key, "the antenna's lever arm is the variable's: give no " + fixed + " as well");
+        s.params.Fail(key, std::string("the antenna's lever arm is the variable's: give no ") + fixed + " as well");
       *id = s.Variable(key, kestrel::VariableKind::kVector, 3).id;
     }
     if (variables_.antenna_b >= 0 && bodies_.size() != 2)

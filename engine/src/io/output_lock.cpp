@@ -16,20 +16,15 @@
 namespace kestrel {
 namespace fs = std::filesystem;
 
-namespace {
-
-/// The pid of a writer's temporary "<name>.tmp.<pid>", or -1.
-long TemporaryOwner(const std::string& name) {
-  const auto at = name.rfind(".tmp.");
+long PidAfter(const std::string& name, const std::string& marker) {
+  const auto at = name.rfind(marker);
   if (at == std::string::npos) return -1;
-  const std::string digits = name.substr(at + 5);
+  const std::string digits = name.substr(at + marker.size());
   if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
   return std::stol(digits);
 }
 
-bool Alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
-
-}  // namespace
+bool ProcessAlive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
 
 OutputLock::OutputLock(const std::string& dir) {
   EnsureDirectory(dir);
@@ -57,8 +52,8 @@ OutputLock::OutputLock(const std::string& dir) {
   }
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const long owner = TemporaryOwner(e.path().filename().string());
-    if (owner <= 0 || owner == ::getpid() || Alive(owner)) continue;
+    const long owner = PidAfter(e.path().filename().string(), ".tmp.");
+    if (owner <= 0 || owner == ::getpid() || ProcessAlive(owner)) continue;
     if (fs::remove(e.path(), ec)) ++removed_;
   }
 }

@@ -10,6 +10,13 @@
 
 namespace kestrel {
 
+/// The pid at the end of a name "<...><marker><pid>" (a writer's "<name>.tmp.<pid>",
+/// a run's ".kestrel-stage.<pid>"), or -1.
+long PidAfter(const std::string& name, const std::string& marker);
+
+/// Whether a process with this pid exists.
+bool ProcessAlive(long pid);
+
 class OutputLock {
  public:
   /// Creates `dir` if needed and locks it; throws kestrel::Error naming the

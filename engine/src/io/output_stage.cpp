@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "io/output_lock.hpp"
 #include "kestrel/error.hpp"
 
 namespace kestrel {
@@ -76,8 +76,6 @@ void Apply(const std::string& dir, const Journal& j) {
   fs::remove(fs::path(dir) / kJournal, ec);
 }
 
-bool Alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
-
 }  // namespace
 
 bool RecoverOutputCommit(const std::string& dir) {
@@ -101,16 +99,14 @@ void CheckOutputLocation(const std::string& dir) {
 }
 
 OutputStage::OutputStage(const std::string& dir) : dir_(dir) {
-  CheckOutputLocation(dir);
+  EnsureDirectory(dir);  // CheckOutputLocation() is the caller's, before it takes the lock
   recovered_ = RecoverOutputCommit(dir);
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {  // stages of runs that died before committing
     const std::string name = e.path().filename().string();
     if (name.rfind(kStagePrefix, 0) != 0) continue;
-    const std::string digits = name.substr(std::strlen(kStagePrefix));
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::stol(digits);
-    if (pid != ::getpid() && !Alive(pid)) fs::remove_all(e.path(), ec);
+    const long pid = PidAfter(name, kStagePrefix);
+    if (pid > 0 && pid != ::getpid() && !ProcessAlive(pid)) fs::remove_all(e.path(), ec);
   }
   stage_ = (fs::path(dir) / (kStagePrefix + std::to_string(::getpid()))).string();
   fs::remove_all(stage_, ec);

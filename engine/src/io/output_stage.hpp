@@ -23,7 +23,7 @@ class OutputStage {
  public:
   /// Finishes a commit a killed run left, removes stages of dead runs and
   /// makes this run's stage. Throws kestrel::Error naming the folder when it
-  /// cannot be written (read-only, full, not a folder).
+  /// cannot be written (check CheckOutputLocation() first for a clear message).
   explicit OutputStage(const std::string& dir);
   ~OutputStage();
   OutputStage(const OutputStage&) = delete;
