@@ -85,17 +85,26 @@ add_library(kestrel_internal INTERFACE)
 target_include_directories(kestrel_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(kestrel_internal INTERFACE kestrel Ceres::ceres yaml-cpp)
 
+# `kestrel experiment`: experiment files, sweeps, the local and Slurm backends,
+# tables and paired statistics (a static library for the command and its tests).
+add_library(kestrel_experiment STATIC
+  src/experiment/experiment_config.cpp
+  src/experiment/experiment_runner.cpp
+  src/experiment/experiment_tables.cpp
+  src/experiment/paired_statistics.cpp
+  src/experiment/process_pool.cpp
+  src/experiment/scenario_file.cpp
+  src/experiment/slurm_backend.cpp
+  src/experiment/sweep.cpp
+)
+target_link_libraries(kestrel_experiment PUBLIC kestrel_internal nlohmann_json::nlohmann_json Boost::headers)
+
 add_executable(kestrel_cli
   src/cli/main.cpp
   src/cli/run_command.cpp
   src/cli/plugins_command.cpp
   src/cli/schema_command.cpp
   src/cli/simulate_command.cpp
-  src/experiment/experiment_config.cpp
-  src/experiment/experiment_runner.cpp
-  src/experiment/experiment_tables.cpp
-  src/experiment/process_pool.cpp
-  src/experiment/scenario_file.cpp
 )
 set_target_properties(kestrel_cli PROPERTIES OUTPUT_NAME kestrel INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -103,9 +112,11 @@ execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_S
 if(NOT KESTREL_GIT_REVISION)
   set(KESTREL_GIT_REVISION unknown)
 endif()
-target_compile_definitions(kestrel_cli PRIVATE KESTREL_VERSION="${PROJECT_VERSION}"
-  KESTREL_GIT_REVISION="${KESTREL_GIT_REVISION}" KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(kestrel_cli PRIVATE kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Boost::filesystem)
+foreach(t kestrel_cli kestrel_experiment)
+  target_compile_definitions(${t} PRIVATE KESTREL_VERSION="${PROJECT_VERSION}"
+    KESTREL_GIT_REVISION="${KESTREL_GIT_REVISION}" KESTREL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+target_link_libraries(kestrel_cli PRIVATE kestrel_experiment kestrel_internal CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Boost::filesystem)
 
 set_target_properties(kestrel PROPERTIES EXPORT_NAME kestrel)
 install(TARGETS kestrel kestrel_testing EXPORT KestrelTargets

@@ -138,6 +138,13 @@ kestrel_test(imu_preintegration_tests
   LIBS kestrel::testing
   INCLUDES ${PLUGIN_DIR})
 
+# Experiment files, sweeps and the paired statistics of the tables.
+kestrel_test(experiment_tests
+  experiment/paired_statistics_test.cpp
+  experiment/sweep_test.cpp
+  LIBS kestrel_experiment
+  DEPENDS kestrel_cli)
+
 kestrel_test(e2e_tests
   e2e/figure8_pipeline_test.cpp
   e2e/config_errors_test.cpp

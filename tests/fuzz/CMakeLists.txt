@@ -4,7 +4,8 @@
 set(KESTREL_FUZZ_TARGETS pipeline csv bag experiment)
 set(fuzz_sources_experiment
   ${PROJECT_SOURCE_DIR}/engine/src/experiment/experiment_config.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/experiment/scenario_file.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/src/experiment/scenario_file.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/experiment/sweep.cpp)
 
 add_library(kestrel_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(kestrel_fuzz_support PUBLIC kestrel_internal)

@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "experiment/experiment_runner.hpp"
+#include "experiment/slurm_backend.hpp"
 #include "kestrel/error.hpp"
 
 #ifndef KESTREL_VERSION
@@ -61,6 +62,18 @@ int main(int argc, char** argv) {
   exp_cmd->add_flag("-q,--quiet", exp.quiet, "no progress bar");
   exp_cmd->add_option("--seeds", exp.seeds, "run seeds 1..N instead of the file's seeds (simulated scenarios)")
       ->check(CLI::PositiveNumber);
+  exp_cmd->add_option("--backend", exp.backend, "where the runs execute: local (default) or slurm (sbatch job arrays)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  exp_cmd->add_option("--partition", exp.partition, "Slurm partition (instead of the file's slurm.partition)");
+  exp_cmd->add_option("--max-parallel", exp.max_parallel, "Slurm: at most N tasks at once (sbatch --array=...%N)")
+      ->check(CLI::Range(1, 100000));
+
+  // The body of one Slurm array task (experiment/slurm_backend.hpp); not for people.
+  std::string task_file;
+  long task_index = -1;
+  auto* task_cmd = app.add_subcommand("slurm-task", "")->group("");
+  task_cmd->add_option("tasks", task_file, "tasks.json")->required();
+  task_cmd->add_option("index", task_index, "task index")->required();
 
   CLI11_PARSE(app, argc, argv);
   sim.has_seed = seed_opt->count() > 0;
@@ -69,6 +82,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
     if (*exp_cmd) return kestrel::RunExperiment(exp);
+    if (*task_cmd) return kestrel::SlurmTaskMain(task_file, task_index);
     if (*schema_cmd) return kestrel::cli::WriteSchema(schema_pipeline, schema_output);
     if (*plug_cmd && !markdown_dir.empty()) return kestrel::cli::WritePluginMarkdown(markdown_dir);
     if (*plug_cmd) return kestrel::cli::ListPlugins(plugins_pipeline, describe);

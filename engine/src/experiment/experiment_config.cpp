@@ -1,6 +1,11 @@
 #include "experiment/experiment_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
+#include <optional>
+#include <regex>
+#include <set>
 
 #include "config/validate.hpp"
 #include "experiment/scenario_file.hpp"
@@ -26,6 +31,73 @@ void SetAtPath(Node& root, const std::string& key_path, const Node& value) {
   }
 }
 
+namespace {
+
+// A `set:` mapping of a variant or a sweep: `scenario.<key>` entries go to the
+// scenario (as --set key=value), every other key over the base pipeline.
+void ApplySet(const Node& set, ExperimentVariant* v) {
+  for (const auto& kv : set.entries) {
+    if (kv.key.rfind("scenario.", 0) == 0) v->scenario_sets.push_back(kv.key.substr(9) + "=" + config::ToFlowYaml(kv.value));
+    else SetAtPath(v->overrides, kv.key, kv.value);
+  }
+}
+
+// OUT/data/<tag>/ for a variant's own scenario overrides: readable when short.
+std::string DataTag(const std::vector<std::string>& sets) {
+  if (sets.empty()) return "";
+  std::string tag;
+  for (const auto& s : sets) tag += (tag.empty() ? "" : ",") + s;
+  for (char& c : tag)
+    if (c == '/' || c == ' ' || c == '\n' || c == '\0' || c == '"' || c == '\'') c = '_';
+  if (tag.size() > 120) {
+    char h[20];
+    std::snprintf(h, sizeof h, "%016zx", std::hash<std::string>{}(tag));
+    tag = tag.substr(0, 100) + "~" + h;
+  }
+  return tag;
+}
+
+void ParseSlurm(const Node& n, SlurmSettings* s, DiagnosticSink& sink) {
+  if (!n.IsMap()) {
+    sink.Add(n.where, "slurm", "expected {partition, time, mem, cpus, max_parallel, account, extra}, found " + n.Describe());
+    return;
+  }
+  config::CheckKeys(n, {"partition", "time", "mem", "cpus", "max_parallel", "account", "extra"}, "slurm", sink);
+  auto text = [&](const char* key, std::string* out, const std::regex& form, const char* expected) {
+    const Node* v = n.Find(key);
+    if (!v) return;
+    if (!v->IsScalar() || !std::regex_match(v->scalar, form))
+      sink.Add(v->where, std::string("slurm.") + key, std::string("expected ") + expected + ", found " + v->Describe());
+    else *out = v->scalar;
+  };
+  text("partition", &s->partition, std::regex("[A-Za-z0-9_.,-]+"), "a partition name");
+  text("account", &s->account, std::regex("[A-Za-z0-9_.-]+"), "an account name");
+  text("time", &s->time, std::regex("([0-9]+-)?[0-9]+(:[0-9]{2}){0,2}"), "a time limit as minutes, HH:MM:SS or D-HH:MM:SS");
+  text("mem", &s->mem, std::regex("[0-9]+[KMGT]?"), "memory per task, e.g. 2G or 512M");
+  auto count = [&](const char* key, int* out, int lo, int hi) {
+    const Node* v = n.Find(key);
+    std::int64_t x = 0;
+    if (!v) return;
+    if (!config::ParseInt(*v, &x) || x < lo || x > hi)
+      sink.Add(v->where, std::string("slurm.") + key,
+               "expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", found " + v->Describe());
+    else *out = static_cast<int>(x);
+  };
+  count("cpus", &s->cpus, 1, 1024);
+  count("max_parallel", &s->max_parallel, 1, 100000);
+  if (const Node* x = n.Find("extra")) {
+    if (!x->IsSequence()) sink.Add(x->where, "slurm.extra", "expected a list of sbatch arguments, found " + x->Describe());
+    else
+      for (const auto& i : x->items) {
+        if (!i.IsScalar() || i.scalar.rfind("--", 0) != 0 || i.scalar.find('\n') != std::string::npos)
+          sink.Add(i.where, "slurm.extra", "expected an sbatch option such as --qos=short, found " + i.Describe());
+        else s->extra.push_back(i.scalar);
+      }
+  }
+}
+
+}  // namespace
+
 ExperimentConfig LoadExperiment(const std::string& file) {
   if (!std::filesystem::exists(file)) throw ConfigError(SourceLocation{file}, "", "experiment file not found");
   const Node doc = config::LoadYamlFile(file);
@@ -33,7 +105,8 @@ ExperimentConfig LoadExperiment(const std::string& file) {
   ExperimentConfig e;
   e.file = file;
   config::CheckKeys(doc, {"kestrel_experiment", "name", "description", "pipeline", "dataset", "scenario", "seeds",
-                          "data_key", "data_file", "variants", "metrics", "figures"},
+                          "data_key", "data_file", "variants", "sweep", "compare", "metrics", "figures", "backend",
+                          "slurm"},
                     "", sink);
   std::int64_t version = 0;
   const Node* v = doc.Find("kestrel_experiment");
@@ -158,13 +231,105 @@ ExperimentConfig LoadExperiment(const std::string& file) {
         if (const Node* d = entry.value.Find("description"); d && d->IsScalar()) var.description = d->scalar;
         if (const Node* set = entry.value.Find("set")) {
           if (!set->IsMap()) sink.Add(set->where, path + ".set", "expected a mapping of key.path: value");
-          else
-            for (const auto& kv : set->entries) SetAtPath(var.overrides, kv.key, kv.value);
+          else ApplySet(*set, &var);
         }
       }
       e.variants.push_back(std::move(var));
     }
   }
+  const std::size_t hand_written = e.variants.size();
+  if (const Node* sw = doc.Find("sweep")) {
+    e.sweeps = ParseSweeps(*sw, sink);
+    for (const Sweep& s : e.sweeps) {
+      // A copy: the variants grow below.
+      std::optional<ExperimentVariant> base;
+      if (!s.base.empty()) {
+        for (std::size_t i = 0; i < hand_written; ++i)
+          if (e.variants[i].name == s.base) base = e.variants[i];
+        if (!base) {
+          std::vector<std::string> names;
+          for (std::size_t i = 0; i < hand_written; ++i) names.push_back(e.variants[i].name);
+          sink.Add(sw->Find(s.name)->Find("base")->where, "sweep." + s.name + ".base",
+                   "no variant '" + s.base + "' among the variants" + config::DidYouMean(s.base, names));
+        }
+      }
+      const auto grid = SweepGrid(s);
+      if (static_cast<int>(e.variants.size() + grid.size()) > kMaxVariants) {
+        sink.Add(sw->Find(s.name)->where, "sweep." + s.name,
+                 "expands to more than " + std::to_string(kMaxVariants) + " variants in all");
+        break;
+      }
+      for (const auto& index : grid) {
+        ExperimentVariant v;
+        if (base) v = *base;
+        else v.overrides = Node::Map(sw->where);
+        v.name = SweepVariantName(s, index);
+        v.description = s.description.empty() ? v.name : s.description;
+        v.sweep = s.name;
+        if (s.set.IsMap()) ApplySet(s.set, &v);
+        Node point = Node::Map(sw->where);
+        for (std::size_t a = 0; a < s.axes.size(); ++a) {
+          point.Set(s.axes[a].key, s.axes[a].values[index[a]]);
+          v.sweep_values.push_back(SweepValueText(s.axes[a].values[index[a]]));
+        }
+        ApplySet(point, &v);
+        e.variants.push_back(std::move(v));
+      }
+    }
+  }
+  {
+    std::set<std::string> seen;
+    for (const auto& v : e.variants)
+      if (!seen.insert(v.name).second)
+        sink.Add(doc.Find("sweep") ? doc.Find("sweep")->where : doc.where, "sweep",
+                 "variant '" + v.name + "' is named twice (a sweep point has the name of another variant)");
+  }
+  for (auto& v : e.variants) {
+    v.data_tag = DataTag(v.scenario_sets);
+    if (!v.scenario_sets.empty() && e.scenario_file.empty() && sc)
+      sink.Add(sc->where, "variants." + v.name,
+               "sets scenario keys (scenario." + v.scenario_sets.front().substr(0, v.scenario_sets.front().find('=')) +
+                   "): they need scenario: {file: SCENARIO.yaml}");
+    if (!v.scenario_sets.empty() && ds)
+      sink.Add(ds->where, "variants." + v.name, "sets scenario keys, but the experiment reads one data set (dataset:)");
+  }
+  // The scenario's own checks for each distinct set of variant scenario keys.
+  if (!e.scenario_file.empty() && std::filesystem::is_regular_file(e.scenario_file)) {
+    std::set<std::string> checked;
+    for (const auto& v : e.variants) {
+      if (v.scenario_sets.empty() || !checked.insert(v.data_tag).second) continue;
+      std::vector<std::string> sets = e.scenario_sets;
+      sets.insert(sets.end(), v.scenario_sets.begin(), v.scenario_sets.end());
+      try {
+        LoadScenarioFile(e.scenario_file, sets);
+      } catch (const ConfigError& err) {
+        for (const auto& d : err.diagnostics()) sink.Add(d.where, "variants." + v.name + ": " + d.key_path, d.message);
+      }
+    }
+  }
+  if (const Node* c = doc.Find("compare")) {
+    if (!c->IsMap()) {
+      sink.Add(c->where, "compare", "expected {baseline: VARIANT, confidence: 0.95}, found " + c->Describe());
+    } else {
+      config::CheckKeys(*c, {"baseline", "confidence"}, "compare", sink);
+      const Node* b = c->Find("baseline");
+      std::vector<std::string> names;
+      for (const auto& v : e.variants) names.push_back(v.name);
+      if (!b || !b->IsScalar()) sink.Add(b ? b->where : c->where, "compare.baseline", "expected the name of a variant");
+      else if (std::find(names.begin(), names.end(), b->scalar) == names.end())
+        sink.Add(b->where, "compare.baseline", "no variant '" + b->scalar + "'" + config::DidYouMean(b->scalar, names));
+      else e.baseline = b->scalar;
+      if (const Node* cf = c->Find("confidence"); cf && (!config::ParseDouble(*cf, &e.confidence) || e.confidence <= 0 ||
+                                                         e.confidence >= 1))
+        sink.Add(cf->where, "compare.confidence", "expected a level between 0 and 1 (e.g. 0.95), found " + cf->Describe());
+    }
+  }
+  if (const Node* b = doc.Find("backend")) {
+    if (!b->IsScalar() || (b->scalar != "local" && b->scalar != "slurm"))
+      sink.Add(b->where, "backend", "expected local or slurm, found " + b->Describe());
+    else e.backend = b->scalar;
+  }
+  if (const Node* sl = doc.Find("slurm")) ParseSlurm(*sl, &e.slurm, sink);
   if (const Node* m = doc.Find("metrics")) {
     config::CheckKeys(*m, {"body", "frame"}, "metrics", sink);
     if (const Node* b = m->Find("body"); b && b->IsScalar()) e.body = b->scalar;

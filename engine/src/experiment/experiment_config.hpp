@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/config_node.hpp"
+#include "experiment/sweep.hpp"
 
 namespace kestrel {
 
@@ -15,6 +16,25 @@ struct ExperimentVariant {
   std::string name;
   std::string description;
   config::Node overrides;  ///< a mapping merged over the base pipeline (nested, from dotted keys)
+  /// `scenario.<key>` entries of its set (or sweep grid) as "key=value", after
+  /// the experiment's scenario.set: the variant simulates its own data.
+  std::vector<std::string> scenario_sets;
+  /// The data folder's name under OUT/data/ for these scenario_sets ("" when
+  /// none: the variant reads the experiment's own data, OUT/data/seed_<n>).
+  std::string data_tag;
+  std::string sweep;                     ///< the sweep it comes from, or ""
+  std::vector<std::string> sweep_values; ///< its value on each of the sweep's axes
+};
+
+/// Where the runs of an experiment execute (docs/experiments.md).
+struct SlurmSettings {
+  std::string partition;             ///< "" : the cluster's default
+  std::string time = "00:30:00";     ///< per task (sbatch --time)
+  std::string mem = "2G";            ///< per task (sbatch --mem)
+  int cpus = 1;                      ///< per task (sbatch --cpus-per-task)
+  int max_parallel = 0;              ///< 0: no throttle; else sbatch --array=...%N
+  std::string account;               ///< sbatch --account, or ""
+  std::vector<std::string> extra;    ///< further sbatch arguments, as given
 };
 
 struct ExperimentConfig {
@@ -32,7 +52,13 @@ struct ExperimentConfig {
   /// When set, data_key receives <data folder>/<data_file> instead (e.g. a bag:
   /// data_key: data.file, data_file: uav_ugv.bag).
   std::string data_file;
-  std::vector<ExperimentVariant> variants;
+  std::vector<ExperimentVariant> variants;  ///< hand-written ones, then each sweep's grid points
+  std::vector<Sweep> sweeps;
+  /// compare: the variant every other one is compared with, seed by seed ("" : no paired tables).
+  std::string baseline;
+  double confidence = 0.95;             ///< of the paired difference's interval
+  std::string backend = "local";        ///< local or slurm
+  SlurmSettings slurm;
   std::string body = "uav";             ///< whose metrics are reported
   std::string frame = "ned";            ///< axes of the tables: ned (N = y, E = x, D = -z of ENU) or enu
   bool figures = true;

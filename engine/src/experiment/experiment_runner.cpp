@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -15,6 +17,7 @@
 #include "experiment/experiment_tables.hpp"
 #include "experiment/process_pool.hpp"
 #include "experiment/scenario_file.hpp"
+#include "experiment/slurm_backend.hpp"
 #include "io/atomic_file.hpp"
 #include "plugins/plugin_registry.hpp"
 #include "util/find_program.hpp"
@@ -63,6 +66,23 @@ json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv)
   return p;
 }
 
+// OUT/sweeps.json: each sweep's axes and grid points, for the figures.
+json SweepsJson(const ExperimentConfig& e) {
+  json sweeps = json::array();
+  for (const Sweep& s : e.sweeps) {
+    json j{{"name", s.name}, {"description", s.description}, {"axes", json::array()}, {"points", json::array()}};
+    for (const auto& a : s.axes) {
+      json values = json::array();
+      for (const auto& v : a.values) values.push_back(SweepValueText(v));
+      j["axes"].push_back({{"key", a.key}, {"label", a.label}, {"log", a.log}, {"numeric", a.numeric}, {"values", values}});
+    }
+    for (const auto& v : e.variants)
+      if (v.sweep == s.name) j["points"].push_back({{"variant", v.name}, {"values", v.sweep_values}});
+    sweeps.push_back(j);
+  }
+  return {{"sweeps", sweeps}};
+}
+
 }  // namespace
 
 int RunExperiment(const ExperimentOptions& o) {
@@ -75,7 +95,25 @@ int RunExperiment(const ExperimentOptions& o) {
   }
   const std::string out = fs::absolute(o.output_dir.empty() ? "results/" + e.name : o.output_dir).lexically_normal().string();
   const int parallel = o.parallel > 0 ? o.parallel : std::max(1u, std::thread::hardware_concurrency());
+  if (!o.backend.empty()) {
+    if (o.backend != "local" && o.backend != "slurm") throw Error("--backend: expected local or slurm, found " + o.backend);
+    e.backend = o.backend;
+  }
+  if (!o.partition.empty()) e.slurm.partition = o.partition;
+  if (o.max_parallel > 0) e.slurm.max_parallel = o.max_parallel;
+  const bool slurm = e.backend == "slurm";
   EnsureDirectory(out);
+  if (slurm) {
+    for (const auto& note : CheckSlurmSetup(out))
+      if (!o.quiet) std::cerr << "note: " << note << "\n";
+    WaitForEarlierSubmissions(out, o.quiet);
+  } else if (fs::exists(out + "/slurm/jobs.txt")) {
+    try {  // a local rerun must not run what a Slurm submission still runs
+      FindProgram("squeue");
+      WaitForEarlierSubmissions(out, o.quiet);
+    } catch (const Error&) {
+    }
+  }
   {
     std::ifstream in(o.file);
     std::stringstream ss;
@@ -89,47 +127,64 @@ int RunExperiment(const ExperimentOptions& o) {
   std::string order;
   for (const auto& v : e.variants) order += v.name + "\n";
   WriteFileAtomically(out + "/variants.txt", order);
+  if (!e.sweeps.empty()) WriteFileAtomically(out + "/sweeps.json", SweepsJson(e).dump(2) + "\n");
   const bool tty = isatty(STDERR_FILENO);
   auto progress = [&](const char* what) {
-    return [&, what](const PoolProgress& p) {
+    auto last = std::make_shared<std::string>();
+    return [&, what, last](const PoolProgress& p) {
       if (o.quiet) return;
-      if (tty) std::cerr << "\r" << what << " " << ProgressLine(p) << std::flush;
-      else if (p.done == p.total || p.running == 0 || p.done > 0) std::cerr << what << " " << ProgressLine(p) << "\n";
+      const std::string line = ProgressLine(p);
+      if (tty) std::cerr << "\r" << what << " " << line << std::flush;
+      else if (line != *last) std::cerr << what << " " << line << "\n";  // a log: each change once
+      *last = line;
     };
   };
+  // Both backends run the same jobs and call the same on_done.
+  auto run_jobs = [&](std::vector<Job> jobs, const char* phase) {
+    if (slurm) RunJobsOnSlurm(std::move(jobs), e.slurm, out, phase, progress(phase));
+    else RunJobs(std::move(jobs), parallel, progress(phase));
+    if (!o.quiet && tty) std::cerr << "\n";
+  };
 
-  // 1. Data: one simulated set per seed (skipped when complete).
+  // 1. Data: one simulated set per seed, and per distinct set of variant
+  // scenario keys (skipped when complete).
   std::vector<Job> sims;
   std::vector<std::string> failures;
-  auto data_dir = [&](long seed) {
-    return e.dataset_dir.empty() ? out + "/data/seed_" + std::to_string(seed) : e.dataset_dir;
+  auto data_dir = [&](const ExperimentVariant& v, long seed) {
+    if (!e.dataset_dir.empty()) return e.dataset_dir;
+    return out + "/data/" + (v.data_tag.empty() ? "" : v.data_tag + "/") + "seed_" + std::to_string(seed);
   };
   if (e.dataset_dir.empty()) {
     // A scenario file goes through `kestrel simulate` (the file names its
     // simulator); a bare program gets --seed N -o DIR and its arguments.
     const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : ExecutablePath();
-    for (long seed : e.seeds) {
-      const std::string dir = data_dir(seed);
-      if (fs::exists(dir + "/.done")) continue;
-      EnsureDirectory(dir);
-      Job j;
-      j.name = "simulate seed " + std::to_string(seed);
-      if (!e.scenario_file.empty()) {
-        j.argv = {program, "simulate", e.scenario_file, "-o", dir, "--seed", std::to_string(seed)};
-        for (const auto& s : e.scenario_sets) j.argv.insert(j.argv.end(), {"--set", s});
-      } else {
-        j.argv = {program, "--seed", std::to_string(seed), "-o", dir};
-        j.argv.insert(j.argv.end(), e.simulator_args.begin(), e.simulator_args.end());
+    std::set<std::string> tags;
+    for (const auto& v : e.variants) {
+      if (!tags.insert(v.data_tag).second) continue;
+      for (long seed : e.seeds) {
+        const std::string dir = data_dir(v, seed);
+        if (fs::exists(dir + "/.done")) continue;
+        EnsureDirectory(dir);
+        Job j;
+        j.name = "simulate " + (v.data_tag.empty() ? "" : v.data_tag + " ") + "seed " + std::to_string(seed);
+        if (!e.scenario_file.empty()) {
+          j.argv = {program, "simulate", e.scenario_file, "-o", dir, "--seed", std::to_string(seed)};
+          for (const auto& s : e.scenario_sets) j.argv.insert(j.argv.end(), {"--set", s});
+          for (const auto& s : v.scenario_sets) j.argv.insert(j.argv.end(), {"--set", s});
+        } else {
+          j.argv = {program, "--seed", std::to_string(seed), "-o", dir};
+          j.argv.insert(j.argv.end(), e.simulator_args.begin(), e.simulator_args.end());
+        }
+        j.log_file = dir + "/simulate.log";
+        j.status_file = dir + "/.slurm-status.json";
+        j.on_done = [dir, name = j.name, &failures](const JobResult& r) {
+          if (r.exit_code == 0) WriteFileAtomically(dir + "/.done", "");
+          else failures.push_back(name + " " + DescribeFailure(r) + ", see " + dir + "/simulate.log");
+        };
+        sims.push_back(std::move(j));
       }
-      j.log_file = dir + "/simulate.log";
-      j.on_done = [dir, name = j.name, &failures](int code) {
-        if (code == 0) WriteFileAtomically(dir + "/.done", "");
-        else failures.push_back(name + " (exit " + std::to_string(code) + ", see " + dir + "/simulate.log)");
-      };
-      sims.push_back(std::move(j));
     }
-    RunJobs(std::move(sims), parallel, progress("simulate"));
-    if (!o.quiet && tty) std::cerr << "\n";
+    run_jobs(std::move(sims), "simulate");
   }
 
   // 2. Runs.
@@ -143,13 +198,13 @@ int RunExperiment(const ExperimentOptions& o) {
         ++skipped;
         continue;
       }
-      if (!fs::exists(data_dir(seed) + "/.done") && e.dataset_dir.empty()) continue;  // its simulation failed
+      if (!fs::exists(data_dir(v, seed) + "/.done") && e.dataset_dir.empty()) continue;  // its simulation failed
       EnsureDirectory(dir);
       config::Node run = v.overrides;
       if (!run.IsMap()) run = config::Node::Map({});
       run.Set("extends", config::Node::Scalar(e.pipeline, {}));
       run.Set("name", config::Node::Scalar(e.name + "_" + v.name + "_seed" + std::to_string(seed), {}));
-      const std::string data = e.data_file.empty() ? data_dir(seed) : data_dir(seed) + "/" + e.data_file;
+      const std::string data = e.data_file.empty() ? data_dir(v, seed) : data_dir(v, seed) + "/" + e.data_file;
       SetAtPath(run, e.data_key, config::Node::Scalar(data, {}));
       WriteFileAtomically(dir + "/run.yaml", "# generated by kestrel experiment " + o.file + ": variant " + v.name +
                                                  ", seed " + std::to_string(seed) + "\n" + config::ToYaml(run));
@@ -157,22 +212,25 @@ int RunExperiment(const ExperimentOptions& o) {
       j.name = v.name + "/seed_" + std::to_string(seed);
       j.argv = {kestrel, "run", dir + "/run.yaml", "-q", "-o", dir};
       j.log_file = dir + "/log.txt";
+      j.status_file = dir + "/.slurm-status.json";
       json prov = Provenance(e, j.argv);
       prov["seed"] = seed;
-      prov["data"] = data_dir(seed);
-      auto start = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-      j.on_done = [dir, prov, start, name = j.name, &failures](int code) mutable {
-        prov["exit_code"] = code;
-        prov["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - *start).count();
+      prov["data"] = data_dir(v, seed);
+      prov["backend"] = e.backend;
+      j.on_done = [dir, prov, name = j.name, &failures](const JobResult& r) mutable {
+        prov["exit_code"] = r.exit_code == kNoExitStatus ? json() : json(r.exit_code);
+        prov["wall_time_s"] = r.seconds;
+        prov["where"] = r.where;
         WriteFileAtomically(dir + "/provenance.json", prov.dump(2) + "\n");
-        if (code == 0) WriteFileAtomically(dir + "/.done", "");
-        else failures.push_back(name + (code < 0 ? " crashed (signal " + std::to_string(-code) + ")" : " failed (exit " + std::to_string(code) + ")") + ", see " + dir + "/log.txt");
+        if (r.exit_code == 0) WriteFileAtomically(dir + "/.done", "");
+        else
+          failures.push_back(name + " " + DescribeFailure(r) +
+                             (fs::exists(dir + "/log.txt") ? ", see " + dir + "/log.txt" : std::string()));
       };
       runs.push_back(std::move(j));
     }
   if (skipped) std::cerr << "resuming: " << skipped << " finished run(s) kept\n";
-  RunJobs(std::move(runs), parallel, progress("runs"));
-  if (!o.quiet && tty) std::cerr << "\n";
+  run_jobs(std::move(runs), "runs");
 
   // 3. Metrics and tables from every run folder (old and new).
   std::vector<RunMetrics> metrics;
@@ -198,6 +256,13 @@ int RunExperiment(const ExperimentOptions& o) {
     WriteFileAtomically(out + "/tables/" + which + ".csv", t.csv);
     WriteFileAtomically(out + "/tables/" + which + ".tex", t.latex);
     if (which == std::string("rms")) rms_md = t.markdown;
+    if (!e.baseline.empty()) {
+      TableSet pt = MakePairedTables(metrics, names, e.baseline, which, e.frame, e.confidence);
+      const std::string stem = out + "/tables/paired_" + which;
+      WriteFileAtomically(stem + ".md", pt.markdown);
+      WriteFileAtomically(stem + ".csv", pt.csv);
+      WriteFileAtomically(stem + ".tex", pt.latex);
+    }
   }
 
   // 4. Figures.
@@ -211,17 +276,15 @@ int RunExperiment(const ExperimentOptions& o) {
       j.name = "figures";
       j.argv = {"/usr/bin/python3", script, out, "--frame", e.frame};
       j.log_file = out + "/figures.log";
-      int code = 0;
-      j.on_done = [&code](int c) { code = c; };
-      std::vector<Job> one;
-      one.push_back(std::move(j));
-      RunJobs(std::move(one), 1, nullptr);
+      const int code = RunOneJob(j).exit_code;
       figures_note = code == 0 ? "figures in " + out + "/figures" : "figures failed, see " + out + "/figures.log";
     }
   }
 
   std::cout << rms_md << "\n";
-  std::cout << "tables in " << out << "/tables (md, csv, tex); per-run metrics in " << out << "/metrics.csv\n";
+  std::cout << "tables in " << out << "/tables (md, csv, tex"
+            << (e.baseline.empty() ? "" : "; paired against " + e.baseline + " in paired_{rms,max}") << "); per-run metrics in "
+            << out << "/metrics.csv\n";
   if (!figures_note.empty()) std::cout << figures_note << "\n";
   for (const auto& f : failures) std::cerr << "failed: " << f << "\n";
   return failures.empty() ? 0 : 3;

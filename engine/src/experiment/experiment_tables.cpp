@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+
+#include "experiment/paired_statistics.hpp"
 
 namespace kestrel {
 using nlohmann::json;
@@ -38,6 +41,21 @@ std::string Escape(const std::string& s) {
     o += c;
   }
   return o;
+}
+
+std::string Fmt4(double v) {
+  if (!std::isfinite(v)) return "--";
+  char b[32];
+  std::snprintf(b, sizeof b, "%+.4f", v);
+  return b;
+}
+
+std::string FmtP(double p) {
+  if (!std::isfinite(p)) return "--";
+  if (p < 0.001) return "<0.001";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", p);
+  return b;
 }
 
 }  // namespace
@@ -117,6 +135,79 @@ TableSet MakeTables(const std::vector<RunMetrics>& runs, const std::vector<std::
     t.csv += "\n";
     t.latex += " \\\\\n";
   }
+  t.latex += "\\bottomrule\n\\end{tabular}\n";
+  return t;
+}
+
+TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector<std::string>& variants,
+                          const std::string& baseline, const std::string& which, const std::string& frame,
+                          double confidence) {
+  const auto headers = Headers(frame);
+  const auto keys = Keys(frame);
+  char level[16];
+  std::snprintf(level, sizeof level, "%g %%", 100 * confidence);
+  std::map<long, const RunMetrics*> base;
+  for (const auto& r : runs)
+    if (r.ok && r.variant == baseline) base[r.seed] = &r;
+  const std::string title = std::string(which == "max" ? "max" : "RMS") + " error minus " + baseline + "'s, paired by seed";
+  TableSet t;
+  t.markdown = "| " + title + " | n |";
+  for (const auto& h : headers) t.markdown += " " + h + " |";
+  t.markdown += "\n|---|---|";
+  for (std::size_t i = 0; i < headers.size(); ++i) t.markdown += "---|";
+  t.markdown += "\n";
+  t.csv = "variant,baseline,n";
+  for (const auto& k : keys)
+    t.csv += "," + k + "_diff_mean," + k + "_ci_low," + k + "_ci_high," + k + "_wilcoxon_p," + k + "_better";
+  t.csv += "\n";
+  t.latex = "% " + title + ": mean difference [" + level + " confidence interval], Wilcoxon signed-rank p-value,\n"
+            "% seeds on which the variant is better (lower error) of the seeds paired\n"
+            "\\begin{tabular}{l" + std::string(kMetricColumns, 'l') + "}\n\\toprule\nMeasurement updates";
+  for (const auto& h : headers) t.latex += " & " + h;
+  t.latex += " \\\\\n\\midrule\n";
+  for (const auto& v : variants) {
+    if (v == baseline) continue;
+    PairedComparison c[kMetricColumns];
+    int n = 0;
+    for (int i = 0; i < kMetricColumns; ++i) {
+      std::vector<double> a, b;
+      for (const auto& r : runs) {
+        if (!r.ok || r.variant != v) continue;
+        auto it = base.find(r.seed);
+        if (it == base.end()) continue;
+        a.push_back(which == "max" ? r.max[i] : r.rms[i]);
+        b.push_back(which == "max" ? it->second->max[i] : it->second->rms[i]);
+      }
+      c[i] = ComparePaired(a, b, confidence);
+      n = c[i].n;
+    }
+    t.markdown += "| " + v + " | " + std::to_string(n) + " |";
+    t.csv += v + "," + baseline + "," + std::to_string(n);
+    t.latex += Escape(v);
+    for (int i = 0; i < kMetricColumns; ++i) {
+      const std::string better = std::to_string(c[i].better) + "/" + std::to_string(c[i].n);
+      const std::string ci = "[" + Fmt4(c[i].ci_low) + ", " + Fmt4(c[i].ci_high) + "]";
+      if (n == 0) {
+        t.markdown += " -- |";
+        t.latex += " & --";
+      } else {
+        t.markdown += " " + Fmt4(c[i].mean_difference) + " " + ci + ", p " + FmtP(c[i].wilcoxon.p) + ", " + better + " |";
+        t.latex += " & $" + Fmt4(c[i].mean_difference) + "$ [$" + Fmt4(c[i].ci_low) + "$, $" + Fmt4(c[i].ci_high) +
+                   "$], $p$ " + (c[i].wilcoxon.p < 0.001 ? "$<$0.001" : FmtP(c[i].wilcoxon.p)) + ", " + better;
+      }
+      auto num = [](double x) { return std::isfinite(x) ? Fmt4(x) : std::string(); };
+      char p[32] = "";
+      if (std::isfinite(c[i].wilcoxon.p)) std::snprintf(p, sizeof p, "%.6g", c[i].wilcoxon.p);
+      t.csv += "," + num(c[i].mean_difference) + "," + num(c[i].ci_low) + "," + num(c[i].ci_high) + "," + p + "," +
+               (n ? std::to_string(c[i].better) : std::string());
+    }
+    t.markdown += "\n";
+    t.csv += "\n";
+    t.latex += " \\\\\n";
+  }
+  t.markdown += "\nEach cell: mean of (variant - " + baseline + ") over the paired seeds [" + level +
+                " confidence interval, Student t], two-sided Wilcoxon signed-rank p-value, seeds on which the variant "
+                "is better (lower) / seeds paired. Negative is better.\n";
   t.latex += "\\bottomrule\n\\end{tabular}\n";
   return t;
 }

@@ -34,6 +34,14 @@ struct TableSet {
 TableSet MakeTables(const std::vector<RunMetrics>& runs, const std::vector<std::string>& variants,
                     const std::string& which, const std::string& frame, const std::string& title);
 
+/// Paired comparison of every variant with `baseline` over the seeds where
+/// both succeeded (experiment/paired_statistics.hpp): per column the mean of
+/// (variant - baseline), its `confidence` interval, the Wilcoxon signed-rank
+/// p-value and "better on k of n seeds" (lower error is better).
+TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector<std::string>& variants,
+                          const std::string& baseline, const std::string& which, const std::string& frame,
+                          double confidence);
+
 /// One CSV row per run (variant, seed, status, every RMS then every max).
 std::string RunMetricsCsv(const std::vector<RunMetrics>& runs, const std::string& frame);
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 
 #include <cerrno>
@@ -59,12 +60,12 @@ pid_t Start(const Job& job) {
 int RunJobs(std::vector<Job> jobs, int parallel, const std::function<void(const PoolProgress&)>& progress) {
   PoolProgress p;
   p.total = static_cast<int>(jobs.size());
-  std::map<pid_t, std::size_t> running;
+  std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
   std::size_t next = 0;
   if (progress) progress(p);
   while (next < jobs.size() || !running.empty()) {
     while (next < jobs.size() && static_cast<int>(running.size()) < std::max(1, parallel)) {
-      running[Start(jobs[next])] = next;
+      running[Start(jobs[next])] = {next, std::chrono::steady_clock::now()};
       ++next;
       p.running = static_cast<int>(running.size());
       if (progress) progress(p);
@@ -77,16 +78,36 @@ int RunJobs(std::vector<Job> jobs, int parallel, const std::function<void(const 
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    const Job& job = jobs[it->second];
+    const Job& job = jobs[it->second.first];
+    JobResult result;
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();
+    result.where = "local";
     running.erase(it);
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : (WIFSIGNALED(status) ? -WTERMSIG(status) : -1);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : (WIFSIGNALED(status) ? -WTERMSIG(status) : -1);
     ++p.done;
-    if (code != 0) ++p.failed;
+    if (result.exit_code != 0) ++p.failed;
     p.running = static_cast<int>(running.size());
-    if (job.on_done) job.on_done(code);
+    if (job.on_done) job.on_done(result);
     if (progress) progress(p);
   }
   return p.failed;
+}
+
+JobResult RunOneJob(const Job& job) {
+  JobResult r;
+  Job copy = job;
+  copy.on_done = [&r](const JobResult& x) { r = x; };
+  std::vector<Job> one;
+  one.push_back(std::move(copy));
+  RunJobs(std::move(one), 1, nullptr);
+  return r;
+}
+
+std::string DescribeFailure(const JobResult& r) {
+  if (r.exit_code == kNoExitStatus)
+    return "ended without an exit status" + (r.reason.empty() ? std::string() : " (" + r.reason + ")");
+  if (r.exit_code < 0) return "crashed (signal " + std::to_string(-r.exit_code) + ")";
+  return "failed (exit " + std::to_string(r.exit_code) + ")";
 }
 
 std::string ProgressLine(const PoolProgress& p, int width) {
