@@ -13,6 +13,8 @@ packages=(
   libbenchmark-dev time   # micro-benchmarks (bench/) and peak memory in scripts/bench.sh
   python3 python3-yaml python3-jsonschema
   python3-matplotlib python3-numpy   # scripts/kestrel_figures.py (tests/sdk/figures_smoke.sh)
+  python3-scipy           # tests/experiment: the Wilcoxon test against scipy.stats.wilcoxon
+  slurm-wlm munge         # the Slurm backend's test on a single-node cluster (tests/slurm)
   # optional rosbag data source (plugins/rosbag_source): librosbag_storage and ROS1 message headers
   librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev

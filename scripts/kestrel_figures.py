@@ -17,6 +17,14 @@ For the chosen seed (default: the smallest present) and each variant:
   error_<variant>         3D position error, hover windows shaded
 and once, over all seeds present:
   rms_per_variant         3D position RMS per variant, mean +- std
+and, when EXP/sweeps.json lists sweeps (the experiment file's `sweep:`), per
+sweep and swept key (EXP/metrics.csv):
+  sweep_<sweep>_<key>     each RMS column (N, E, D, 3D, roll, pitch, yaw)
+                          against the key's values: mean over seeds, +- std,
+                          the seeds as dots; one line per value of the other
+                          keys (a log axis for a log range)
+The grid points of sweeps get no per-run figures and are left out of
+rms_per_variant unless --variants names them.
 
 Frames: with --frame ned (the default) positions are N = y, E = x, D = -z of
 the ENU world, and attitude is that of an FRD body in NED (R_NB = T R_WB F,
@@ -128,8 +136,16 @@ def rms_3d(summary_path):
 
 
 def truth_dir(exp, seed, run_dir):
-    """The seed's data folder: EXP/data/seed_<n>, else data.dir of the run's
-    pipeline.resolved.yaml."""
+    """The run's data folder: the `data` of its provenance.json (a variant
+    that sets scenario keys has data of its own), else EXP/data/seed_<n>,
+    else data.dir of the run's pipeline.resolved.yaml."""
+    try:
+        with open(os.path.join(run_dir, "provenance.json")) as f:
+            own = json.load(f).get("data")
+        if own and os.path.isfile(os.path.join(own, f"{BODY}_truth.csv")):
+            return own
+    except (OSError, ValueError):
+        pass
     d = os.path.join(exp, "data", f"seed_{seed}")
     if os.path.isfile(os.path.join(d, f"{BODY}_truth.csv")):
         return d
@@ -412,6 +428,111 @@ def fig_rms(values, w):
     w.save(fig, "rms_per_variant")
 
 
+def read_metrics(exp):
+    """EXP/metrics.csv -> {variant: {column: [values of the ok runs]}}."""
+    path = os.path.join(exp, "metrics.csv")
+    rows = {}
+    with open(path, newline="") as f:
+        header = f.readline().strip().split(",")
+        for line in f:
+            cells = line.rstrip("\n").split(",")
+            if len(cells) != len(header):
+                continue
+            row = dict(zip(header, cells))
+            if row.get("status") != "ok":
+                continue
+            cols = rows.setdefault(row["variant"], {})
+            for k, v in row.items():
+                if k.endswith("_rms") and v != "":
+                    cols.setdefault(k, []).append(float(v))
+    return rows
+
+
+MAX_LINES = 8
+
+
+def fig_sweeps(exp, frame, w):
+    """One figure per sweep and axis: every RMS column against the axis' values."""
+    path = os.path.join(exp, "sweeps.json")
+    if not os.path.isfile(path):
+        return []
+    with open(path) as f:
+        sweeps = json.load(f)["sweeps"]
+    metrics = read_metrics(exp)
+    axes_names = ["N", "E", "D"] if frame.name == "ned" else ["x", "y", "z"]
+    columns = [(f"{a}_rms", f"{a} RMS (m)") for a in axes_names + ["3D"]] + \
+              [(f"{a}_rms", f"{a} RMS (rad)") for a in ("roll", "pitch", "yaw")]
+    names = []
+    for sw in sweeps:
+        axes = sw["axes"]
+        points = sw["points"]
+        for ai, axis in enumerate(axes):
+            others = [j for j in range(len(axes)) if j != ai]
+            groups = {}
+            for pt in points:
+                key = tuple(pt["values"][j] for j in others)
+                groups.setdefault(key, []).append(pt)
+            if len(groups) > MAX_LINES:
+                warn(f"sweep {sw['name']}: {len(groups)} combinations of the other keys; "
+                     f"sweep_{sw['name']}_{axis['label']} shows the first {MAX_LINES}")
+            numeric = axis["numeric"]
+            order = axis["values"]
+            fig, axs = plt.subplots(2, 4, figsize=(16, 7.5), constrained_layout=True)
+            axs = axs.ravel()
+            plotted = False
+            for gi, (key, pts) in enumerate(list(groups.items())[:MAX_LINES]):
+                label = ", ".join(f"{axes[j]['label']}={v}" for j, v in zip(others, key)) or None
+                pts = sorted(pts, key=lambda p: order.index(p["values"][ai]))
+                xs = [float(p["values"][ai]) if numeric else order.index(p["values"][ai]) for p in pts]
+                for ci, (col, ylabel) in enumerate(columns):
+                    ax = axs[ci]
+                    mx, means, stds = [], [], []
+                    for x, p in zip(xs, pts):
+                        vals = metrics.get(p["variant"], {}).get(col, [])
+                        if not vals:
+                            continue
+                        a = np.array(vals)
+                        mx.append(x)
+                        means.append(a.mean())
+                        stds.append(a.std(ddof=1) if len(a) > 1 else 0.0)
+                        ax.scatter([x] * len(a), a, color=f"C{gi}", s=6, alpha=0.35)
+                    if mx:
+                        plotted = True
+                        ax.errorbar(mx, means, yerr=stds, color=f"C{gi}", marker="o", capsize=3,
+                                    label=label if ci == 0 else None)
+            for ci, (col, ylabel) in enumerate(columns):
+                ax = axs[ci]
+                if numeric and axis["log"]:
+                    ax.set_xscale("log")
+                if not numeric:
+                    ax.set_xticks(range(len(order)))
+                    ax.set_xticklabels(order, rotation=30, ha="right")
+                ax.set_xlabel(axis["key"])
+                ax.set_ylabel(ylabel)
+                ax.grid(True, alpha=0.3, which="both")
+            axs[-1].axis("off")
+            if len(groups) > 1:
+                axs[0].legend(fontsize="small", loc="best")
+            fig.suptitle(f"sweep {sw['name']}: RMS error against {axis['key']} "
+                         f"(mean over seeds, ± std; dots: seeds)")
+            if plotted:
+                name = f"sweep_{sw['name']}_{axis['label']}"
+                w.save(fig, name)
+                names.append(name)
+            else:
+                plt.close(fig)
+                warn(f"sweep {sw['name']}: no successful runs; no figure for {axis['key']}")
+    return names
+
+
+def sweep_points(exp):
+    path = os.path.join(exp, "sweeps.json")
+    if not os.path.isfile(path):
+        return set()
+    with open(path) as f:
+        return {p["variant"] for sw in json.load(f)["sweeps"] for p in sw["points"]}
+
+
 # ---------------------------------------------------------------- main
 
 
@@ -448,8 +569,22 @@ def main(argv=None):
                  f"(present: {', '.join(present)})")
     else:
         variants = variant_order(exp, present)
+        swept = sweep_points(exp)
+        if swept and any(v not in swept for v in variants):
+            variants = [v for v in variants if v not in swept]  # the sweeps have figures of their own
+        elif swept:
+            variants = []
 
     frame = Frame(args.frame)
+    if not variants:  # only sweeps: their figures are all there is
+        w = Writer(os.path.join(exp, "figures"))
+        sweep_figures = fig_sweeps(exp, frame, w)
+        if not w.written:
+            fail(f"no figures written for {exp}: the sweeps have no successful runs")
+        print(f"kestrel_figures: {len(sweep_figures)} sweep figure(s); wrote {len(w.written)} file(s):")
+        for p in w.written:
+            print(p)
+        return 0
     seeds = {v: seed_dirs(os.path.join(runs_dir, v)) for v in variants}
 
     # usable runs: states for the per-run figures, summary for the RMS bars
@@ -508,11 +643,12 @@ def main(argv=None):
             warn(f"{v}: no summary with a 3D position RMS; not in rms_per_variant")
     if rms_values:
         fig_rms(rms_values, w)
+    sweep_figures = fig_sweeps(exp, frame, w)
 
     if not w.written:
         fail(f"no figures written for {exp} (seed {seed}, variants {', '.join(variants)})")
     print(f"kestrel_figures: seed {seed}, frame {frame.name}, {runs_plotted} run(s) plotted, "
-          f"{len(rms_values)} variant(s) in rms_per_variant; wrote {len(w.written)} file(s):")
+          f"{len(rms_values)} variant(s) in rms_per_variant, {len(sweep_figures)} sweep figure(s); wrote {len(w.written)} file(s):")
     for p in w.written:
         print(p)
     return 0

@@ -182,6 +182,12 @@ add_test(NAME figures_smoke
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/figures_work)
 set_tests_properties(figures_smoke PROPERTIES TIMEOUT 300)
 
+# The Slurm backend on a single-node cluster started by the test (root, slurm-wlm, munge; skips otherwise).
+add_test(NAME slurm_backend
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_backend.sh $<TARGET_FILE:kestrel_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/slurm_work)
+set_tests_properties(slurm_backend PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 # docs/simulator.md's scenario reference equals kestrel-uav-ugv-sim --markdown.
 add_test(NAME simulator_docs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/simulator_docs.sh $<TARGET_FILE:kestrel_uav_ugv_sim> ${PROJECT_SOURCE_DIR})

@@ -105,6 +105,60 @@ TEST(Experiment, AKilledExperimentResumesSkippingFinishedRuns) {
         << f << " of the killed and resumed experiment differs from the uninterrupted one's";
 }
 
+// A sweep over a pipeline key and a scenario key, compared with a baseline:
+// the grid's runs, each grid point's own data, the paired tables and the
+// sweep figures.
+TEST(Experiment, SweepWithPairedTablesAndFigures) {
+  test::TempDir dir;
+  test::WriteText(dir.File("exp.yaml"),
+                  "kestrel_experiment: 1\n"
+                  "name: sweep\n"
+                  "pipeline: " + std::string(KESTREL_SOURCE_DIR) + "/configs/study/uav_ugv.yaml\n"
+                  "scenario: {file: " + std::string(KESTREL_SOURCE_DIR) + "/configs/scenarios/uav_ugv.yaml, "
+                  "set: {duration: 30, output.bag: false, output.csv: true}}\n"
+                  "seeds: [1, 2, 3]\n"
+                  "compare: {baseline: uwb}\n"
+                  "variants: {uwb: {}}\n"
+                  "sweep:\n"
+                  "  hover:\n"
+                  "    set: {factors.hover.enabled: true}\n"
+                  "    grid: {factors.hover.sigma: {from: 0.01, to: 0.1, count: 2, log: true}, scenario.uwb.sigma: [0.05]}\n");
+  auto r = test::RunCommand(std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") + " -j 2 -o " + dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* v : {"| uwb | 3 |", "| hover-hover.sigma=0.01-uwb.sigma=0.05 | 3 |", "| hover-hover.sigma=0.1-uwb.sigma=0.05 | 3 |"})
+    EXPECT_NE(r.output.find(v), std::string::npos) << v << "\n" << r.output;
+  // The grid points simulate their own data (the scenario key), the baseline reads the experiment's.
+  EXPECT_TRUE(fs::exists(dir.File("out/data/uwb.sigma=0.05/seed_3/.done")));
+  EXPECT_TRUE(fs::exists(dir.File("out/data/seed_3/.done")));
+  const std::string run = test::ReadText(dir.File("out/runs/hover-hover.sigma=0.1-uwb.sigma=0.05/seed_1/run.yaml"));
+  EXPECT_NE(run.find("sigma: 0.1"), std::string::npos) << run;
+  EXPECT_NE(run.find("data/uwb.sigma=0.05/seed_1"), std::string::npos) << run;
+  const std::string paired = test::ReadText(dir.File("out/tables/paired_rms.md"));
+  EXPECT_NE(paired.find("| hover-hover.sigma=0.01-uwb.sigma=0.05 | 3 |"), std::string::npos) << paired;
+  EXPECT_NE(paired.find(", p 0."), std::string::npos) << paired;  // n 3: exact p of at least 0.25
+  EXPECT_NE(paired.find("/3 |"), std::string::npos) << paired;
+  EXPECT_EQ(paired.find("| uwb |"), std::string::npos) << "the baseline is not compared with itself";
+  const std::string csv = test::ReadText(dir.File("out/tables/paired_rms.csv"));
+  EXPECT_EQ(csv.rfind("variant,baseline,n,N_diff_mean,N_ci_low,N_ci_high,N_wilcoxon_p,N_better,", 0), 0u) << csv;
+  for (const char* f : {"sweep_hover_hover.sigma.png", "sweep_hover_uwb.sigma.pdf", "position_uwb.png"})
+    EXPECT_TRUE(fs::exists(dir.File(std::string("out/figures/") + f))) << f << "\n" << test::ReadText(dir.File("out/figures.log"));
+  EXPECT_FALSE(fs::exists(dir.File("out/figures/position_hover-hover.sigma=0.1-uwb.sigma=0.05.png")))
+      << "grid points get the sweep figures, not per-run ones";
+}
+
+TEST(Experiment, TheSlurmBackendSaysWhatIsMissing) {
+  test::TempDir dir;
+  test::WriteText(dir.File("exp.yaml"), Experiment());
+  auto r = test::RunCommand("env PATH=/nonexistent " + std::string(KESTREL_BIN) + " experiment -q " + dir.File("exp.yaml") +
+                            " --backend slurm -o " + dir.File("out"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--backend slurm needs the Slurm commands sbatch, squeue and scancel (Debian package "
+                          "slurm-client) on PATH"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir.File("out/runs"))) << "nothing runs without the backend";
+}
+
 // Killed with SIGKILL (no clean-up possible) while its simulators run: they
 // die with it (PR_SET_PDEATHSIG in the process pool) instead of writing on
 // into the folder a rerun uses.

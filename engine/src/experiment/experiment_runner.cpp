@@ -141,6 +141,7 @@ int RunExperiment(const ExperimentOptions& o) {
   };
   // Both backends run the same jobs and call the same on_done.
   auto run_jobs = [&](std::vector<Job> jobs, const char* phase) {
+    if (jobs.empty()) return;
     if (slurm) RunJobsOnSlurm(std::move(jobs), e.slurm, out, phase, progress(phase));
     else RunJobs(std::move(jobs), parallel, progress(phase));
     if (!o.quiet && tty) std::cerr << "\n";
