@@ -13,6 +13,9 @@ data_key: data.file                     # each run reads <data>/seed_N/uav_ugv.b
 data_file: uav_ugv.bag
 seeds: {count: 3, first: 1}
 metrics: {body: uav, frame: ned}
+# Paired tables (tables/paired_{rms,max}): each variant against the one the
+# study's findings compare it with, seed by seed (docs/paper-reproduction.md).
+compare: {baseline: [imu_lidar, imu_lidar_uwb, uwb_alt]}
 figures: true
 variants:
   imu_lidar:

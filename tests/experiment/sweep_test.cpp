@@ -3,6 +3,8 @@
 // mistake reported with its file, line and key.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "experiment/experiment_config.hpp"
 #include "test_support.hpp"
 
@@ -166,8 +168,10 @@ TEST(ExperimentFile, BackendAndSlurmSettings) {
   EXPECT_EQ(e.slurm.cpus, 2);
   EXPECT_EQ(e.slurm.max_parallel, 50);
   EXPECT_EQ(e.slurm.extra, std::vector<std::string>{"--qos=low"});
-  EXPECT_EQ(e.baseline, "plain");
+  EXPECT_EQ(e.baselines, std::vector<std::string>{"plain"});
   EXPECT_DOUBLE_EQ(e.confidence, 0.9);
+  const ExperimentConfig two = Load(dir, "variants: {a: {}, b: {}, c: {}}\ncompare: {baseline: [c, a, c]}\n");
+  EXPECT_EQ(two.baselines, (std::vector<std::string>{"c", "a"}));
   const std::string errors =
       Errors(dir, "variants: {plain: {}}\nbackend: cloud\n"
                   "slurm: {time: soon, mem: lots, cpus: 0, max_parallel: -2, extra: [qos], partition: \"a b\"}\n"
@@ -177,6 +181,23 @@ TEST(ExperimentFile, BackendAndSlurmSettings) {
                            "slurm.max_parallel: expected a whole number from 1", "slurm.extra: expected an sbatch option",
                            "slurm.partition: expected a partition name", "compare.confidence: expected a level between 0 and 1"})
     EXPECT_NE(errors.find(want), std::string::npos) << want << "\n" << errors;
+}
+
+// Every experiment file shipped in configs/ loads (the hover sweep expands to its six points).
+TEST(ExperimentFile, EveryShippedExperimentLoads) {
+  int files = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(std::string(KESTREL_SOURCE_DIR) + "/configs")) {
+    if (f.path().extension() != ".yaml" || test::ReadText(f.path()).find("\nkestrel_experiment:") == std::string::npos)
+      continue;
+    ++files;
+    EXPECT_NO_THROW(LoadExperiment(f.path().string())) << f.path();
+  }
+  EXPECT_GE(files, 2);
+  const ExperimentConfig e = LoadExperiment(std::string(KESTREL_SOURCE_DIR) + "/configs/paper/hover_sweep.yaml");
+  ASSERT_EQ(e.variants.size(), 7u);
+  EXPECT_EQ(e.variants[1].name, "hover-sigma=0.005");
+  EXPECT_EQ(e.variants[6].name, "hover-sigma=0.2");
+  EXPECT_EQ(e.baselines, std::vector<std::string>{"uwb_alt"});
 }
 
 }  // namespace

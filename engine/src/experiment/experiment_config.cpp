@@ -309,16 +309,25 @@ ExperimentConfig LoadExperiment(const std::string& file) {
   }
   if (const Node* c = doc.Find("compare")) {
     if (!c->IsMap()) {
-      sink.Add(c->where, "compare", "expected {baseline: VARIANT, confidence: 0.95}, found " + c->Describe());
+      sink.Add(c->where, "compare", "expected {baseline: VARIANT or [VARIANT, ...], confidence: 0.95}, found " + c->Describe());
     } else {
       config::CheckKeys(*c, {"baseline", "confidence"}, "compare", sink);
       const Node* b = c->Find("baseline");
       std::vector<std::string> names;
       for (const auto& v : e.variants) names.push_back(v.name);
-      if (!b || !b->IsScalar()) sink.Add(b ? b->where : c->where, "compare.baseline", "expected the name of a variant");
-      else if (std::find(names.begin(), names.end(), b->scalar) == names.end())
-        sink.Add(b->where, "compare.baseline", "no variant '" + b->scalar + "'" + config::DidYouMean(b->scalar, names));
-      else e.baseline = b->scalar;
+      std::vector<const Node*> given;
+      if (b && b->IsScalar()) given.push_back(b);
+      else if (b && b->IsSequence() && !b->items.empty())
+        for (const auto& i : b->items) given.push_back(&i);
+      else
+        sink.Add(b ? b->where : c->where, "compare.baseline", "expected the name of a variant, or a list of names");
+      for (const Node* g : given) {
+        if (!g->IsScalar()) sink.Add(g->where, "compare.baseline", "expected a variant name, found " + g->Describe());
+        else if (std::find(names.begin(), names.end(), g->scalar) == names.end())
+          sink.Add(g->where, "compare.baseline", "no variant '" + g->scalar + "'" + config::DidYouMean(g->scalar, names));
+        else if (std::find(e.baselines.begin(), e.baselines.end(), g->scalar) == e.baselines.end())
+          e.baselines.push_back(g->scalar);
+      }
       if (const Node* cf = c->Find("confidence"); cf && (!config::ParseDouble(*cf, &e.confidence) || e.confidence <= 0 ||
                                                          e.confidence >= 1))
         sink.Add(cf->where, "compare.confidence", "expected a level between 0 and 1 (e.g. 0.95), found " + cf->Describe());

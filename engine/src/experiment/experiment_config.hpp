@@ -54,8 +54,9 @@ struct ExperimentConfig {
   std::string data_file;
   std::vector<ExperimentVariant> variants;  ///< hand-written ones, then each sweep's grid points
   std::vector<Sweep> sweeps;
-  /// compare: the variant every other one is compared with, seed by seed ("" : no paired tables).
-  std::string baseline;
+  /// compare.baseline: the variants every other one is compared with, seed by
+  /// seed (a table each; none: no paired tables).
+  std::vector<std::string> baselines;
   double confidence = 0.95;             ///< of the paired difference's interval
   std::string backend = "local";        ///< local or slurm
   SlurmSettings slurm;

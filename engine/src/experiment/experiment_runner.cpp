@@ -189,6 +189,8 @@ int RunExperiment(const ExperimentOptions& o) {
   }
 
   // 2. Runs.
+  double own_seconds = 0;  // the runs' own wall times, summed
+  int ran = 0;
   std::vector<Job> runs;
   int skipped = 0;
   const std::string kestrel = ExecutablePath();
@@ -218,7 +220,9 @@ int RunExperiment(const ExperimentOptions& o) {
       prov["seed"] = seed;
       prov["data"] = data_dir(v, seed);
       prov["backend"] = e.backend;
-      j.on_done = [dir, prov, name = j.name, &failures](const JobResult& r) mutable {
+      j.on_done = [dir, prov, name = j.name, &failures, &own_seconds, &ran](const JobResult& r) mutable {
+        own_seconds += r.seconds;
+        ++ran;
         prov["exit_code"] = r.exit_code == kNoExitStatus ? json() : json(r.exit_code);
         prov["wall_time_s"] = r.seconds;
         prov["where"] = r.where;
@@ -231,7 +235,27 @@ int RunExperiment(const ExperimentOptions& o) {
       runs.push_back(std::move(j));
     }
   if (skipped) std::cerr << "resuming: " << skipped << " finished run(s) kept\n";
+  const auto runs_start = std::chrono::steady_clock::now();
   run_jobs(std::move(runs), "runs");
+  const double runs_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - runs_start).count();
+  // What the backend cost: the phase's wall time on its slots against the runs' own times.
+  std::string timing_note;
+  if (ran > 0) {
+    const int slots = slurm ? e.slurm.max_parallel : parallel;
+    json t{{"backend", e.backend}, {"runs", ran}, {"wall_s", runs_wall}, {"runs_own_s", own_seconds}};
+    char b[256];
+    std::snprintf(b, sizeof b, "%d run(s) in %.1f s; their own times sum to %.1f s", ran, runs_wall, own_seconds);
+    timing_note = b;
+    if (slots > 0 && own_seconds > 0) {
+      const double overhead = runs_wall * std::min(slots, ran) / own_seconds - 1;
+      t["slots"] = slots;
+      t["overhead"] = overhead;
+      std::snprintf(b, sizeof b, " over %d slot(s): the %s backend adds %.1f %%", std::min(slots, ran), e.backend.c_str(),
+                    100 * overhead);
+      timing_note += b;
+    }
+    WriteFileAtomically(out + "/timing.json", t.dump(2) + "\n");
+  }
 
   // 3. Metrics and tables from every run folder (old and new).
   std::vector<RunMetrics> metrics;
@@ -257,12 +281,18 @@ int RunExperiment(const ExperimentOptions& o) {
     WriteFileAtomically(out + "/tables/" + which + ".csv", t.csv);
     WriteFileAtomically(out + "/tables/" + which + ".tex", t.latex);
     if (which == std::string("rms")) rms_md = t.markdown;
-    if (!e.baseline.empty()) {
-      TableSet pt = MakePairedTables(metrics, names, e.baseline, which, e.frame, e.confidence);
+    if (!e.baselines.empty()) {  // one table per baseline, one after the other (the CSV: one header)
+      TableSet all;
+      for (const auto& b : e.baselines) {
+        TableSet pt = MakePairedTables(metrics, names, b, which, e.frame, e.confidence);
+        all.markdown += (all.markdown.empty() ? "" : "\n") + pt.markdown;
+        all.csv += all.csv.empty() ? pt.csv : pt.csv.substr(pt.csv.find('\n') + 1);
+        all.latex += (all.latex.empty() ? "" : "\n") + pt.latex;
+      }
       const std::string stem = out + "/tables/paired_" + which;
-      WriteFileAtomically(stem + ".md", pt.markdown);
-      WriteFileAtomically(stem + ".csv", pt.csv);
-      WriteFileAtomically(stem + ".tex", pt.latex);
+      WriteFileAtomically(stem + ".md", all.markdown);
+      WriteFileAtomically(stem + ".csv", all.csv);
+      WriteFileAtomically(stem + ".tex", all.latex);
     }
   }
 
@@ -284,9 +314,10 @@ int RunExperiment(const ExperimentOptions& o) {
 
   std::cout << rms_md << "\n";
   std::cout << "tables in " << out << "/tables (md, csv, tex"
-            << (e.baseline.empty() ? "" : "; paired against " + e.baseline + " in paired_{rms,max}") << "); per-run metrics in "
+            << (e.baselines.empty() ? "" : "; paired comparisons in paired_{rms,max}") << "); per-run metrics in "
             << out << "/metrics.csv\n";
   if (!figures_note.empty()) std::cout << figures_note << "\n";
+  if (!timing_note.empty()) std::cout << timing_note << "\n";
   for (const auto& f : failures) std::cerr << "failed: " << f << "\n";
   return failures.empty() ? 0 : 3;
 }

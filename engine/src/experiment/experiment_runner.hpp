@@ -14,7 +14,7 @@
 //   metrics.csv                      one row per run
 //   sweeps.json                      the sweeps' axes and grid points (for the figures), when there are sweeps
 //   tables/{rms,max}.{md,csv,tex}
-//   tables/paired_{rms,max}.{md,csv,tex}  with compare.baseline: every variant against it, seed by seed
+//   tables/paired_{rms,max}.{md,csv,tex}  with compare.baseline: every variant against each baseline, seed by seed
 //   slurm/                           the Slurm backend's submissions
 //   figures/                         scripts/kestrel_figures.py (matplotlib), when enabled
 #pragma once
