@@ -54,6 +54,7 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export PATH="$PATH:/usr/sbin"
 stop  # daemons left by an earlier start in the same DIR
+trap 'echo "slurm-single-node: start failed; stopping what it started (logs in $dir)" >&2; stop' ERR
 
 host=$(hostname -s)
 cpus=$(nproc)

@@ -103,7 +103,9 @@ TEST(Wilcoxon, MatchesScipyOnRandomSamplesWhereInstalled) {
     const int n = 5 + k * 2;  // 5 .. 83: exact and approximate
     std::vector<double> d;
     for (int i = 0; i < n; ++i) d.push_back(std::round(g(rng) * 1e6) / 1e6);
-    if (k % 7 == 3) d[0] = 0;  // some with a zero
+    // Some with a zero, where every scipy uses the normal approximation
+    // (n > 50; later scipys than bookworm's 1.10 treat zeros at small n otherwise).
+    if (k % 7 == 3 && n > 50) d[0] = 0;
     samples.push_back(d);
     script << "print(repr(float(wilcoxon([";
     for (double x : d) {

@@ -183,6 +183,26 @@ TEST(ExperimentFile, BackendAndSlurmSettings) {
     EXPECT_NE(errors.find(want), std::string::npos) << want << "\n" << errors;
 }
 
+TEST(Sweep, RangesLandOnZeroAndDuplicatesAreRefused) {
+  test::TempDir dir;
+  const ExperimentConfig e = Load(dir, "variants: {plain: {}}\nsweep:\n  s: {grid: {a.b: {from: -0.3, to: 0.3, step: 0.1}}}\n");
+  ASSERT_EQ(e.variants.size(), 8u);
+  EXPECT_EQ(e.variants[4].name, "s-b=0");  // not 5.55112e-17
+  std::string errors = Errors(dir, "variants: {plain: {}}\nsweep:\n  s: {grid: {a.b: {from: 1, to: 1, count: 3}}}\n");
+  EXPECT_NE(errors.find("sweep.s.grid.a.b: gives the value 1 twice"), std::string::npos) << errors;
+  errors = Errors(dir, "variants: {plain: {}}\nsweep:\n  s: {grid: {a.b: [x, y, x]}}\n");
+  EXPECT_NE(errors.find("the value 'x' is given twice"), std::string::npos) << errors;
+  errors = Errors(dir, "variants: {\"a,b\": {}}\n");
+  EXPECT_NE(errors.find("a variant name must be usable as a folder name and a CSV field"), std::string::npos) << errors;
+  // Values with characters a name cannot hold, and scenario sets whose folder names would collide.
+  const ExperimentConfig t = Load(dir, "variants: {plain: {}}\nsweep:\n  s: {grid: {scenario.wind.profile: [\"gust strong\", gust_strong, \"a,b\"]}}\n");
+  ASSERT_EQ(t.variants.size(), 4u);
+  EXPECT_EQ(t.variants[3].name, "s-profile=a;b");
+  EXPECT_NE(t.variants[1].data_tag, t.variants[2].data_tag);
+  EXPECT_EQ(t.variants[2].data_tag, "wind.profile=gust_strong");  // safe as written: readable, no hash
+  EXPECT_NE(t.variants[1].data_tag.find("~"), std::string::npos) << t.variants[1].data_tag;
+}
+
 // Every experiment file shipped in configs/ loads (the hover sweep expands to its six points).
 TEST(ExperimentFile, EveryShippedExperimentLoads) {
   int files = 0;

@@ -23,7 +23,7 @@ if [ $rc -eq 77 ]; then
 fi
 [ $rc -eq 0 ] || fail "the cluster did not start"
 trap '"$src/scripts/slurm-single-node.sh" stop "$cluster" >/dev/null' EXIT
-export SLURM_CONF="$cluster/slurm.conf" KESTREL_SLURM_POLL_S=0.5
+export SLURM_CONF="$cluster/slurm.conf" KESTREL_SLURM_POLL_S=0.5 KESTREL_SLURM_STATUS_GRACE_S=2
 
 cat > "$work/exp.yaml" <<YAML
 kestrel_experiment: 1
@@ -45,7 +45,8 @@ YAML
 
 runs=8
 tables="metrics.csv tables/rms.md tables/rms.csv tables/rms.tex tables/max.md tables/max.csv tables/max.tex
-        tables/paired_rms.md tables/paired_rms.csv tables/paired_rms.tex tables/paired_max.csv sweeps.json"
+        tables/paired_rms.md tables/paired_rms.csv tables/paired_rms.tex tables/paired_max.md tables/paired_max.csv
+        tables/paired_max.tex sweeps.json"
 same_tables() {
   for f in $tables; do cmp -s "$work/local/$f" "$1/$f" || fail "$1/$f differs from the local backend's"; done
 }
@@ -57,7 +58,7 @@ same_tables() {
 out="$work/slurm"
 "$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm --max-parallel 1 > "$work/slurm1.log" 2>&1 &
 exp_pid=$!
-for _ in $(seq 600); do grep -q "runs-1" "$out/slurm/jobs.txt" 2>/dev/null && break; sleep 0.1; done
+for _ in $(seq 1800); do grep -q "runs-1" "$out/slurm/jobs.txt" 2>/dev/null && break; sleep 0.1; done
 job=$(grep "runs-1" "$out/slurm/jobs.txt" | cut -d' ' -f1)
 [ -n "$job" ] || fail "no runs submission in $out/slurm/jobs.txt"
 scancel "${job}_$((runs - 1))" || fail "scancel ${job}_$((runs - 1))"
@@ -83,7 +84,7 @@ same_tables "$out"
 rm -rf "$out/runs/uwb" "$out/runs/lidar"
 "$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm -q > "$work/slurm3.log" 2>&1 &
 exp_pid=$!
-for _ in $(seq 600); do grep -q "runs-3" "$out/slurm/jobs.txt" 2>/dev/null && break; sleep 0.1; done
+for _ in $(seq 1800); do grep -q "runs-3" "$out/slurm/jobs.txt" 2>/dev/null && break; sleep 0.1; done
 grep -q "runs-3" "$out/slurm/jobs.txt" || fail "no third submission"
 kill -9 $exp_pid
 wait $exp_pid 2>/dev/null

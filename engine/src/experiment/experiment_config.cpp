@@ -49,9 +49,13 @@ std::string DataTag(const std::vector<std::string>& sets) {
   for (const auto& s : sets) tag += (tag.empty() ? "" : ",") + s;
   for (char& c : tag)
     if (c == '/' || c == ' ' || c == '\n' || c == '\0' || c == '"' || c == '\'') c = '_';
-  if (tag.size() > 120) {
+  std::string raw;
+  for (const auto& s : sets) raw += (raw.empty() ? "" : ",") + s;
+  // Readable when the text is safe as it is; otherwise (a character replaced,
+  // or too long) a hash of the exact text keeps different sets apart.
+  if (tag != raw || tag.size() > 120) {
     char h[20];
-    std::snprintf(h, sizeof h, "%016zx", std::hash<std::string>{}(tag));
+    std::snprintf(h, sizeof h, "%016zx", std::hash<std::string>{}(raw));
     tag = tag.substr(0, 100) + "~" + h;
   }
   return tag;
@@ -221,8 +225,11 @@ ExperimentConfig LoadExperiment(const std::string& file) {
       ExperimentVariant var;
       var.name = entry.key;
       var.overrides = Node::Map(entry.value.where);
-      if (entry.key.find('/') != std::string::npos || entry.key.empty())
-        sink.Add(entry.key_where, path, "a variant name must be usable as a folder name");
+      if (entry.key.empty() || entry.key.find_first_of("/,\"\n") != std::string::npos || entry.key == "." ||
+          entry.key == ".." || entry.key.size() > kMaxVariantName)
+        sink.Add(entry.key_where, path,
+                 "a variant name must be usable as a folder name and a CSV field: no '/', ',' or '\"', at most " +
+                     std::to_string(kMaxVariantName) + " characters");
       if (entry.value.IsNull()) {  // the base pipeline as it is
       } else if (!entry.value.IsMap()) {
         sink.Add(entry.value.where, path, "expected {set: {...}, description: ...}, found " + entry.value.Describe());
@@ -238,6 +245,8 @@ ExperimentConfig LoadExperiment(const std::string& file) {
     }
   }
   const std::size_t hand_written = e.variants.size();
+  if (static_cast<int>(hand_written) > kMaxVariants)
+    sink.Add(vars->where, "variants", "more than " + std::to_string(kMaxVariants) + " variants");
   if (const Node* sw = doc.Find("sweep")) {
     e.sweeps = ParseSweeps(*sw, sink);
     for (const Sweep& s : e.sweeps) {
@@ -260,6 +269,12 @@ ExperimentConfig LoadExperiment(const std::string& file) {
         break;
       }
       for (const auto& index : grid) {
+        if (SweepVariantName(s, index).size() > kMaxVariantName) {
+          sink.Add(sw->Find(s.name)->where, "sweep." + s.name,
+                   "gives the variant name '" + SweepVariantName(s, index).substr(0, 60) + "...', longer than " +
+                       std::to_string(kMaxVariantName) + " characters: use a shorter sweep name or values");
+          break;
+        }
         ExperimentVariant v;
         if (base) v = *base;
         else v.overrides = Node::Map(sw->where);

@@ -99,7 +99,12 @@ int RunExperiment(const ExperimentOptions& o) {
     if (o.backend != "local" && o.backend != "slurm") throw Error("--backend: expected local or slurm, found " + o.backend);
     e.backend = o.backend;
   }
-  if (!o.partition.empty()) e.slurm.partition = o.partition;
+  if (!o.partition.empty()) {
+    if (o.partition.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.,-") !=
+        std::string::npos)
+      throw Error("--partition: expected a partition name (letters, digits, _ . , -), found '" + o.partition + "'");
+    e.slurm.partition = o.partition;
+  }
   if (o.max_parallel > 0) e.slurm.max_parallel = o.max_parallel;
   const bool slurm = e.backend == "slurm";
   EnsureDirectory(out);
@@ -108,11 +113,16 @@ int RunExperiment(const ExperimentOptions& o) {
       if (!o.quiet) std::cerr << "note: " << note << "\n";
     WaitForEarlierSubmissions(out, o.quiet);
   } else if (fs::exists(out + "/slurm/jobs.txt")) {
-    try {  // a local rerun must not run what a Slurm submission still runs
+    bool have_squeue = true;  // a local rerun must not run what a Slurm submission still runs
+    try {
       FindProgram("squeue");
-      WaitForEarlierSubmissions(out, o.quiet);
     } catch (const Error&) {
+      have_squeue = false;
     }
+    if (have_squeue) WaitForEarlierSubmissions(out, o.quiet);
+    else if (!o.quiet)
+      std::cerr << "note: " << out << "/slurm/jobs.txt lists Slurm submissions, and squeue is not here to tell "
+                << "whether their tasks still run\n";
   }
   {
     std::ifstream in(o.file);
@@ -221,8 +231,10 @@ int RunExperiment(const ExperimentOptions& o) {
       prov["data"] = data_dir(v, seed);
       prov["backend"] = e.backend;
       j.on_done = [dir, prov, name = j.name, &failures, &own_seconds, &ran](const JobResult& r) mutable {
-        own_seconds += r.seconds;
-        ++ran;
+        if (!r.earlier) {  // the backend's cost counts the runs this command ran
+          own_seconds += r.seconds;
+          ++ran;
+        }
         prov["exit_code"] = r.exit_code == kNoExitStatus ? json() : json(r.exit_code);
         prov["wall_time_s"] = r.seconds;
         prov["where"] = r.where;

@@ -179,7 +179,7 @@ TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector
         b.push_back(which == "max" ? it->second->max[i] : it->second->rms[i]);
       }
       c[i] = ComparePaired(a, b, confidence);
-      n = c[i].n;
+      n = std::max(n, c[i].n);
     }
     t.markdown += "| " + v + " | " + std::to_string(n) + " |";
     t.csv += v + "," + baseline + "," + std::to_string(n);
@@ -187,19 +187,20 @@ TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector
     for (int i = 0; i < kMetricColumns; ++i) {
       const std::string better = std::to_string(c[i].better) + "/" + std::to_string(c[i].n);
       const std::string ci = "[" + Fmt4(c[i].ci_low) + ", " + Fmt4(c[i].ci_high) + "]";
-      if (n == 0) {
+      if (c[i].n == 0) {
         t.markdown += " -- |";
         t.latex += " & --";
       } else {
         t.markdown += " " + Fmt4(c[i].mean_difference) + " " + ci + ", p " + FmtP(c[i].wilcoxon.p) + ", " + better + " |";
-        t.latex += " & $" + Fmt4(c[i].mean_difference) + "$ [$" + Fmt4(c[i].ci_low) + "$, $" + Fmt4(c[i].ci_high) +
-                   "$], $p$ " + (c[i].wilcoxon.p < 0.001 ? "$<$0.001" : FmtP(c[i].wilcoxon.p)) + ", " + better;
+        auto math = [](double x) { return std::isfinite(x) ? "$" + Fmt4(x) + "$" : std::string("--"); };
+        t.latex += " & " + math(c[i].mean_difference) + " [" + math(c[i].ci_low) + ", " + math(c[i].ci_high) + "], $p$ " +
+                   (c[i].wilcoxon.p < 0.001 ? "$<$0.001" : FmtP(c[i].wilcoxon.p)) + ", " + better;
       }
       auto num = [](double x) { return std::isfinite(x) ? Fmt4(x) : std::string(); };
       char p[32] = "";
       if (std::isfinite(c[i].wilcoxon.p)) std::snprintf(p, sizeof p, "%.6g", c[i].wilcoxon.p);
       t.csv += "," + num(c[i].mean_difference) + "," + num(c[i].ci_low) + "," + num(c[i].ci_high) + "," + p + "," +
-               (n ? std::to_string(c[i].better) : std::string());
+               (c[i].n ? std::to_string(c[i].better) : std::string());
     }
     t.markdown += "\n";
     t.csv += "\n";
@@ -220,8 +221,14 @@ std::string RunMetricsCsv(const std::vector<RunMetrics>& runs, const std::string
   csv += "\n";
   for (const auto& r : runs) {
     csv += r.variant + "," + std::to_string(r.seed) + "," + (r.ok ? "ok" : "failed");
-    for (double v : r.rms) csv += "," + (r.ok ? Fmt(v) : std::string());
-    for (double v : r.max) csv += "," + (r.ok ? Fmt(v) : std::string());
+    // Six significant digits: the figures read these (an RMS of 0.002 rad at %.3f would plot in steps of 1 mrad).
+    auto num = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", v);
+      return std::string(b);
+    };
+    for (double v : r.rms) csv += "," + (r.ok ? num(v) : std::string());
+    for (double v : r.max) csv += "," + (r.ok ? num(v) : std::string());
     csv += "\n";
   }
   return csv;

@@ -65,6 +65,7 @@ int RunJobs(std::vector<Job> jobs, int parallel, const std::function<void(const 
   if (progress) progress(p);
   while (next < jobs.size() || !running.empty()) {
     while (next < jobs.size() && static_cast<int>(running.size()) < std::max(1, parallel)) {
+      if (!jobs[next].status_file.empty()) ::unlink(jobs[next].status_file.c_str());
       running[Start(jobs[next])] = {next, std::chrono::steady_clock::now()};
       ++next;
       p.running = static_cast<int>(running.size());

@@ -14,6 +14,7 @@ struct JobResult {
   double seconds = 0;    ///< the job's own wall time, from its start (not from when it was queued)
   std::string where;     ///< "local", or the Slurm task and node ("slurm 123_4 on node1")
   std::string reason;    ///< why there is no exit status (Slurm: CANCELLED, TIMEOUT, ...), else ""
+  bool earlier = false;  ///< run by an earlier command (its status file found), not by this one
 };
 constexpr int kNoExitStatus = -1000;
 
@@ -22,7 +23,7 @@ struct Job {
   std::vector<std::string> argv;  ///< argv[0] is the program (a path)
   std::string log_file;           ///< stdout and stderr of the child
   /// Where a batch-system task writes its JobResult (experiment/slurm_backend.hpp);
-  /// unused by the local pool.
+  /// the local pool removes it before it starts the job, so that no older result stands for this run.
   std::string status_file;
   std::function<void(const JobResult&)> on_done;  ///< called in the parent (the experiment)
 };

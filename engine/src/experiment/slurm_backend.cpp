@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -31,29 +32,50 @@ namespace {
 
 constexpr std::size_t kMaxArrayTasks = 1000;  // Slurm's default MaxArraySize is 1001
 constexpr int kSqueueFailuresAllowed = 12;    // consecutive failed polls before giving up
-constexpr int kPollsBeforeMissing = 2;        // polls a task may be gone from the queue without a status file
+
+// How long a task may be gone from the queue without its status file before it
+// counts as ended without one: a shared filesystem (NFS) may show a file
+// written on another node only after its attribute cache expires (up to 60 s).
+double StatusGraceSeconds() {
+  const char* v = std::getenv("KESTREL_SLURM_STATUS_GRACE_S");
+  const double s = v ? std::atof(v) : 90.0;
+  return s >= 0 && s < 86400 ? s : 90.0;
+}
 
 struct Captured {
   int code = 0;
-  std::string out;  // stdout and stderr together
+  std::string out;  // standard output
+  std::string err;  // standard error
 };
 
-// Runs a program (argv[0] found on PATH) and returns what it printed.
+// Runs a program (argv[0] found next to kestrel or on PATH) and returns what
+// it printed, standard output and standard error apart (sbatch and squeue may
+// print warnings beside their answer).
 Captured Capture(const std::vector<std::string>& argv) {
   Captured c;
-  int fds[2];
-  if (::pipe(fds) != 0) throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
   const std::string program = FindProgram(argv[0]);
+  std::FILE* err_file = std::tmpfile();  // standard error: to a file, so that neither pipe can fill up
+  if (!err_file) throw Error(std::string("cannot create a temporary file: ") + std::strerror(errno));
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    std::fclose(err_file);
+    throw Error(std::string("cannot create a pipe: ") + std::strerror(errno));
+  }
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args[0] = const_cast<char*>(program.c_str());
   args.push_back(nullptr);
   const pid_t pid = ::fork();
-  if (pid < 0) throw Error("cannot start " + program + ": " + std::strerror(errno));
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    std::fclose(err_file);
+    throw Error("cannot start " + program + ": " + std::strerror(errno));
+  }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     ::dup2(fds[1], STDOUT_FILENO);
-    ::dup2(fds[1], STDERR_FILENO);
+    ::dup2(::fileno(err_file), STDERR_FILENO);
     ::close(fds[0]);
     ::close(fds[1]);
     ::execv(args[0], args.data());
@@ -68,6 +90,9 @@ Captured Capture(const std::vector<std::string>& argv) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  std::rewind(err_file);
+  while (std::size_t k = std::fread(buf, 1, sizeof buf, err_file)) c.err.append(buf, k);
+  std::fclose(err_file);
   c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return c;
 }
@@ -98,7 +123,18 @@ struct Queue {
   std::string error;
   std::set<std::string> tasks;
   int running = 0;
+  std::map<std::string, std::string> stuck;  ///< pending tasks that Slurm will never start, with the reason
 };
+
+// Pending reasons that do not clear by waiting: the request is above a limit
+// or names something that does not exist.
+bool NeverStarts(const std::string& reason) {
+  for (const char* r : {"PartitionTimeLimit", "PartitionNodeLimit", "BadConstraints", "InvalidAccount", "InvalidQOS",
+                        "DependencyNeverSatisfied", "PartitionDown", "PartitionInactive", "QOSMaxWallDurationPerJobLimit",
+                        "AssocMaxWallDurationPerJobLimit", "QOSMaxMemoryPerJob", "AssocGrpMemLimit", "QOSMaxCpuPerJobLimit"})
+    if (reason == r) return true;
+  return false;
+}
 
 Queue Squeue(const std::vector<std::string>& job_ids) {
   Queue q;
@@ -108,22 +144,27 @@ Queue Squeue(const std::vector<std::string>& job_ids) {
   }
   std::string list;
   for (const auto& id : job_ids) list += (list.empty() ? "" : ",") + id;
-  const Captured c = Capture({"squeue", "--noheader", "--array", "--jobs=" + list, "--format=%i %T"});
+  const Captured c = Capture({"squeue", "--noheader", "--array", "--jobs=" + list, "--format=%i|%T|%r"});
   if (c.code != 0) {
     // Jobs that ended long enough ago are unknown to squeue: nothing is queued.
-    if (c.out.find("Invalid job id") != std::string::npos) {
+    if (c.err.find("Invalid job id") != std::string::npos) {
       q.ok = true;
       return q;
     }
-    q.error = Trim(c.out);
+    q.error = Trim(c.err.empty() ? c.out : c.err);
     return q;
   }
   q.ok = true;
   std::istringstream in(c.out);
-  std::string id, state;
-  while (in >> id >> state) {
+  std::string line;
+  while (std::getline(in, line)) {  // "<job>_<task>|<state>|<reason>"
+    const std::size_t a = line.find('|');
+    const std::size_t b = a == std::string::npos ? a : line.find('|', a + 1);
+    if (b == std::string::npos) continue;
+    const std::string id = line.substr(0, a), state = line.substr(a + 1, b - a - 1), reason = Trim(line.substr(b + 1));
     q.tasks.insert(id);
     if (state == "RUNNING") ++q.running;
+    if (state == "PENDING" && NeverStarts(reason)) q.stuck[id] = reason;
   }
   return q;
 }
@@ -132,8 +173,8 @@ Queue Squeue(const std::vector<std::string>& job_ids) {
 std::string SacctState(const std::string& task) {
   try {
     const Captured c = Capture({"sacct", "--noheader", "--parsable2", "--allocations", "--jobs=" + task, "--format=State"});
-    const std::string s = Trim(c.out);
-    if (c.code == 0 && !s.empty() && s.find('\n') == std::string::npos) return s;
+    const std::string s = Trim(c.out.substr(0, c.out.find('\n')));
+    if (c.code == 0 && !s.empty()) return s;
   } catch (const Error&) {
   }
   return "";
@@ -177,6 +218,9 @@ std::vector<std::string> CheckSlurmSetup(const std::string& out) {
     }
   }
   if (!fs::path(out).is_absolute()) throw Error("the Slurm backend needs an absolute output folder, found " + out);
+  // sbatch reads #SBATCH lines split at white space, and expands % in --output.
+  if (out.find_first_of(" \t\n%'\"\\") != std::string::npos)
+    throw Error("the Slurm backend needs an output folder whose path has no spaces, quotes, backslashes or %: " + out);
   if (::access(out.c_str(), W_OK) != 0)
     throw Error("the output folder " + out + " is not writable: " + std::strerror(errno));
   std::vector<std::string> notes;
@@ -230,6 +274,7 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
     JobResult r;
     if (ReadStatus(jobs[i].status_file, &r) && r.exit_code == 0) {
       ++p.done;
+      r.earlier = true;
       if (jobs[i].on_done) jobs[i].on_done(r);
       continue;
     }
@@ -245,7 +290,7 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
     std::size_t job;
     std::string id;    // "<job id>_<index>"
     std::string slurm_out;
-    int missing = 0;
+    std::optional<std::chrono::steady_clock::time_point> gone_since;  // left the queue, no status file yet
     bool ended = false;
   };
   std::vector<Task> tasks;
@@ -281,13 +326,22 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
     script += "exec " + ShellQuote(kestrel) + " slurm-task " + ShellQuote(dir + "/tasks.json") + " \"$SLURM_ARRAY_TASK_ID\"\n";
     WriteFileAtomically(dir + "/job.sbatch", script);
     const Captured c = Capture({"sbatch", "--parsable", dir + "/job.sbatch"});
-    const std::string id = Trim(c.out).substr(0, Trim(c.out).find(';'));
-    if (c.code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-      throw Error("sbatch " + dir + "/job.sbatch failed (exit " + std::to_string(c.code) + "): " + Trim(c.out));
+    // --parsable: "<id>" or "<id>;<cluster>" on the last line of standard output.
+    std::string last;
     {
+      std::istringstream lines(c.out);
+      for (std::string l; std::getline(lines, l);)
+        if (!Trim(l).empty()) last = Trim(l);
+    }
+    const std::string id = last.substr(0, last.find(';'));
+    const bool is_id = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
+    if (is_id) {  // recorded first, so that a rerun waits for it whatever comes next
       std::ofstream jl(out + "/slurm/jobs.txt", std::ios::app);
       jl << id << " " << dir << "\n";
     }
+    if (c.code != 0 || !is_id)
+      throw Error("sbatch " + dir + "/job.sbatch failed (exit " + std::to_string(c.code) + "): " +
+                  Trim(c.err + c.out));
     job_ids.push_back(id);
     for (std::size_t k = 0; k < count; ++k)
       tasks.push_back({todo[first + k], id + "_" + std::to_string(k), dir + "/task_" + std::to_string(k) + ".out"});
@@ -317,17 +371,34 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
     }
     failures = 0;
     p.running = q.running;
+    if (!q.stuck.empty()) {  // Slurm will never start these: say why rather than wait forever
+      for (const auto& id : job_ids) Capture({"scancel", id});
+      const auto& [task, reason] = *q.stuck.begin();
+      throw Error("Slurm will not start task " + task + " (" + std::to_string(q.stuck.size()) +
+                  " task(s) pending with reason " + reason +
+                  ": a request above the partition's or account's limits, or one that names what does not exist); "
+                  "the submitted arrays were cancelled. Change slurm: in the experiment file (time, mem, cpus, "
+                  "partition, account) and run the same command again");
+    }
+    const auto now = std::chrono::steady_clock::now();
     for (auto& t : tasks) {
       if (t.ended || q.tasks.count(t.id)) {
-        t.missing = 0;
+        t.gone_since.reset();
         continue;
       }
-      if (++t.missing < kPollsBeforeMissing) continue;
-      // Gone from the queue and no status file: cancelled, out of time, or its node failed.
+      if (!t.gone_since) t.gone_since = now;
+      if (std::chrono::duration<double>(now - *t.gone_since).count() < StatusGraceSeconds()) continue;
+      const std::string state = SacctState(t.id);
+      if (state == "PENDING" || state == "RUNNING" || state == "COMPLETING" || state == "REQUEUED" ||
+          state == "SUSPENDED" || state == "CONFIGURING") {
+        t.gone_since.reset();  // accounting says it is still in the system
+        continue;
+      }
       JobResult r;
+      if (ReadStatus(jobs[t.job].status_file, &r)) continue;  // it came after all: taken at the next poll
+      // Gone from the queue and no status file: cancelled, out of time, or its node failed.
       r.exit_code = kNoExitStatus;
       r.where = "slurm " + t.id;
-      const std::string state = SacctState(t.id);
       if (state.rfind("COMPLETED", 0) == 0)
         r.reason = "Slurm says COMPLETED, but its status file " + jobs[t.job].status_file +
                    " is not there: is the output folder on a filesystem the nodes share?";

@@ -42,6 +42,11 @@ void ParseAxis(const Node& spec, const std::string& path, SweepAxis* axis, Diagn
       sink.Add(spec.where, path, "at most " + std::to_string(kMaxSweepValues) + " values on one axis");
     axis->values = spec.items;
     axis->numeric = !spec.items.empty();
+    for (std::size_t i = 0; i < spec.items.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (SweepValueText(spec.items[i]) == SweepValueText(spec.items[j]) && spec.items[i].IsScalar() &&
+            spec.items[j].IsScalar())
+          sink.Add(spec.items[i].where, path, "the value " + spec.items[i].Describe() + " is given twice");
     for (const Node& v : spec.items) {
       double d = 0;
       if (!v.IsScalar() || v.quoted || !config::ParseDouble(v, &d)) axis->numeric = false;
@@ -95,7 +100,10 @@ void ParseAxis(const Node& spec, const std::string& path, SweepAxis* axis, Diagn
                                                 std::to_string(kMaxSweepValues) + " on one axis");
       return;
     }
-    for (int k = 0; k <= static_cast<int>(n); ++k) values.push_back(from + k * s);
+    for (int k = 0; k <= static_cast<int>(n); ++k) {
+      const double v = from + k * s;
+      values.push_back(std::fabs(v) < 1e-9 * s ? 0.0 : v);  // -0.3 + 3 * 0.1 is 0, not 5.55e-17
+    }
   } else {
     std::int64_t n = 0;
     if (!config::ParseInt(*count, &n) || n < 1 || n > kMaxSweepValues) {
@@ -112,7 +120,15 @@ void ParseAxis(const Node& spec, const std::string& path, SweepAxis* axis, Diagn
       values.push_back(axis->log ? std::exp(std::log(from) + u * (std::log(to) - std::log(from))) : from + u * (to - from));
     }
   }
-  for (double v : values) axis->values.push_back(Node::Scalar(RangeText(v), spec.where));
+  for (double v : values) {
+    const std::string text = RangeText(v);
+    for (const Node& before : axis->values)
+      if (before.scalar == text) {
+        sink.Add(spec.where, path, "gives the value " + text + " twice (values are rounded to six significant digits)");
+        return;
+      }
+    axis->values.push_back(Node::Scalar(text, spec.where));
+  }
   axis->numeric = true;
 }
 
@@ -122,7 +138,8 @@ std::string SweepValueText(const Node& value) {
   if (value.IsScalar()) {
     std::string s = value.scalar;
     for (char& c : s)
-      if (c == '/' || c == '\n' || c == '\0') c = '_';
+      if (c == '/' || c == '\n' || c == '\0' || c == '"') c = '_';
+      else if (c == ',') c = ';';
     return s;
   }
   return config::ToFlowYaml(value);

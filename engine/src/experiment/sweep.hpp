@@ -16,6 +16,7 @@ namespace kestrel {
 /// study, so that a typo cannot ask for a billion runs.
 constexpr int kMaxSweepValues = 1000;     ///< values on one axis
 constexpr int kMaxVariants = 10000;       ///< variants in one experiment, hand-written and swept
+constexpr std::size_t kMaxVariantName = 200;  ///< characters (a folder name; NAME_MAX is 255)
 
 /// One axis of a sweep: a dotted key (a pipeline key, or `scenario.<key>` for
 /// the scenario file) and its values, each as YAML text.
@@ -53,7 +54,8 @@ std::string SweepVariantName(const Sweep& sweep, const std::vector<std::size_t>&
 /// Every grid point's index vector, first axis outermost.
 std::vector<std::vector<std::size_t>> SweepGrid(const Sweep& sweep);
 
-/// Text of a value for names and sweeps.json.
+/// Text of a value for names and sweeps.json ('/', ',', '"' and line breaks
+/// replaced, so that a name is a folder name and a CSV field).
 std::string SweepValueText(const config::Node& value);
 
 }  // namespace kestrel
