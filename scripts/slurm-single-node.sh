@@ -89,6 +89,8 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 SchedulerType=sched/backfill
+# start a task as soon as a slot frees (the default delays batch scheduling by up to 3 s)
+SchedulerParameters=batch_sched_delay=0
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
@@ -100,6 +102,8 @@ MinJobAge=60
 KillWait=5
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+# a partition with a 1-minute limit: longer requests stay pending (PartitionTimeLimit)
+PartitionName=short Nodes=ALL MaxTime=1 State=UP
 CONF
 export SLURM_CONF="$dir/slurm.conf"
 munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \

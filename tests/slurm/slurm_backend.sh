@@ -4,7 +4,8 @@
 # tables through sbatch gives the local backend's tables byte for byte; a
 # cancelled task is reported with its paths and resubmitted alone; an
 # experiment killed while its tasks run is picked up again without running
-# any run twice. Skips (77) without root or without slurm-wlm and munge.
+# any run twice; a request Slurm will never grant stops the command with the
+# reason. Skips (77) without root or without slurm-wlm and munge.
 # usage: slurm_backend.sh KESTREL_BIN SOURCE_DIR WORK_DIR
 set -uo pipefail
 kestrel=$1
@@ -65,33 +66,44 @@ scancel "${job}_$((runs - 1))" || fail "scancel ${job}_$((runs - 1))"
 wait $exp_pid
 rc=$?
 [ $rc -eq 3 ] || fail "expected exit 3 with a cancelled task, got $rc: $(cat "$work/slurm1.log")"
-victim=$(python3 -c "import json,sys; t=json.load(open('$out/slurm/runs-1/tasks.json')); print(t[-1]['name'])")
+victim=$(python3 -c "import json,sys; t=json.load(open('$out/slurm/runs-1/tasks.json'))['jobs']; print(t[-1]['name'])")
 grep -q "failed: $victim ended without an exit status (Slurm task ${job}_$((runs - 1)) left the queue" "$work/slurm1.log" ||
   fail "the cancelled task is not reported: $(grep failed "$work/slurm1.log")"
 grep -q "Slurm's output: $out/slurm/runs-1/task_$((runs - 1)).out" "$work/slurm1.log" || fail "no path to Slurm's output"
 [ ! -e "$out/runs/$victim/.done" ] || fail "the cancelled run is marked done"
-grep -q '"where": "slurm '"$job"'_0 on ' "$out/runs/$(python3 -c "import json; print(json.load(open('$out/slurm/runs-1/tasks.json'))[0]['name'])")/provenance.json" ||
+grep -q '"where": "slurm '"$job"'_0 on ' "$out/runs/$(python3 -c "import json; print(json.load(open('$out/slurm/runs-1/tasks.json'))['jobs'][0]['name'])")/provenance.json" ||
   fail "provenance does not say where the run ran"
 
 # 3. Again: only the cancelled run is submitted, and the tables are the local ones.
 "$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm > "$work/slurm2.log" 2>&1 || fail "resubmission: $(cat "$work/slurm2.log")"
 grep -q "resuming: $((runs - 1)) finished run(s) kept" "$work/slurm2.log" || fail "resume count: $(cat "$work/slurm2.log")"
-[ "$(python3 -c "import json; print(len(json.load(open('$out/slurm/runs-2/tasks.json'))))")" = 1 ] || fail "more than the failed run resubmitted"
+[ "$(python3 -c "import json; print(len(json.load(open('$out/slurm/runs-2/tasks.json'))['jobs']))")" = 1 ] || fail "more than the failed run resubmitted"
 same_tables "$out"
 
 # 4. The experiment is killed while its tasks run: the tasks go on, and the
 # next command waits for them and takes their results instead of running them again.
 rm -rf "$out/runs/uwb" "$out/runs/lidar"
-"$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm -q > "$work/slurm3.log" 2>&1 &
+"$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm --runs-per-task 2 -q > "$work/slurm3.log" 2>&1 &
 exp_pid=$!
 for _ in $(seq 1800); do grep -q "runs-3" "$out/slurm/jobs.txt" 2>/dev/null && break; sleep 0.1; done
 grep -q "runs-3" "$out/slurm/jobs.txt" || fail "no third submission"
 kill -9 $exp_pid
 wait $exp_pid 2>/dev/null
+[ "$(python3 -c "import json; d=json.load(open('$out/slurm/runs-3/tasks.json')); print(d['runs_per_task'], len(d['jobs']))")" = "2 4" ] ||
+  fail "runs-3 is not 4 runs, 2 a task"
 "$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm > "$work/slurm4.log" 2>&1 || fail "after the kill: $(cat "$work/slurm4.log")"
 [ ! -d "$out/slurm/runs-4" ] || fail "runs submitted again after the kill: $(cat "$work/slurm4.log")"
 same_tables "$out"
 for v in uwb lidar; do
   for s in 1 2; do [ -e "$out/runs/$v/seed_$s/.done" ] || fail "$v/seed_$s not done after the kill"; done
 done
+# 5. A request Slurm will never grant (5 min on a partition of 1 min) stops the
+# command with the reason instead of waiting forever, and cancels its arrays.
+rm -rf "$out/runs/uwb"
+"$kestrel" experiment "$work/exp.yaml" -o "$out" --backend slurm --partition short -q > "$work/slurm5.log" 2>&1
+rc=$?
+[ $rc -eq 1 ] || fail "expected exit 1 for a request above the partition's limit, got $rc: $(cat "$work/slurm5.log")"
+grep -q "pending with reason PartitionTimeLimit" "$work/slurm5.log" || fail "no reason given: $(cat "$work/slurm5.log")"
+[ -z "$(squeue --noheader)" ] || fail "the arrays were not cancelled: $(squeue)"
+
 echo "slurm backend: tables identical to the local backend's; cancelled task reported and resubmitted alone; killed experiment resumed"

@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   exp_cmd->add_option("--partition", exp.partition, "Slurm partition (instead of the file's slurm.partition)");
   exp_cmd->add_option("--max-parallel", exp.max_parallel, "Slurm: at most N tasks at once (sbatch --array=...%N)")
       ->check(CLI::Range(1, 100000));
+  exp_cmd->add_option("--runs-per-task", exp.runs_per_task, "Slurm: runs one array task runs one after the other")
+      ->check(CLI::Range(1, 1000));
 
   // The body of one Slurm array task (experiment/slurm_backend.hpp); not for people.
   std::string task_file;

@@ -63,10 +63,11 @@ std::string DataTag(const std::vector<std::string>& sets) {
 
 void ParseSlurm(const Node& n, SlurmSettings* s, DiagnosticSink& sink) {
   if (!n.IsMap()) {
-    sink.Add(n.where, "slurm", "expected {partition, time, mem, cpus, max_parallel, account, extra}, found " + n.Describe());
+    sink.Add(n.where, "slurm", "expected {partition, time, mem, cpus, max_parallel, runs_per_task, account, extra}, found " + n.Describe());
     return;
   }
-  config::CheckKeys(n, {"partition", "time", "mem", "cpus", "max_parallel", "account", "extra"}, "slurm", sink);
+  config::CheckKeys(n, {"partition", "time", "mem", "cpus", "max_parallel", "runs_per_task", "account", "extra"}, "slurm",
+                    sink);
   auto text = [&](const char* key, std::string* out, const std::regex& form, const char* expected) {
     const Node* v = n.Find(key);
     if (!v) return;
@@ -89,6 +90,7 @@ void ParseSlurm(const Node& n, SlurmSettings* s, DiagnosticSink& sink) {
   };
   count("cpus", &s->cpus, 1, 1024);
   count("max_parallel", &s->max_parallel, 1, 100000);
+  count("runs_per_task", &s->runs_per_task, 1, 1000);
   if (const Node* x = n.Find("extra")) {
     if (!x->IsSequence()) sink.Add(x->where, "slurm.extra", "expected a list of sbatch arguments, found " + x->Describe());
     else

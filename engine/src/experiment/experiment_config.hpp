@@ -33,6 +33,7 @@ struct SlurmSettings {
   std::string mem = "2G";            ///< per task (sbatch --mem)
   int cpus = 1;                      ///< per task (sbatch --cpus-per-task)
   int max_parallel = 0;              ///< 0: no throttle; else sbatch --array=...%N
+  int runs_per_task = 1;             ///< jobs one array task runs one after the other (short runs: fewer tasks)
   std::string account;               ///< sbatch --account, or ""
   std::vector<std::string> extra;    ///< further sbatch arguments, as given
 };

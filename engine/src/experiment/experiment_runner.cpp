@@ -106,6 +106,7 @@ int RunExperiment(const ExperimentOptions& o) {
     e.slurm.partition = o.partition;
   }
   if (o.max_parallel > 0) e.slurm.max_parallel = o.max_parallel;
+  if (o.runs_per_task > 0) e.slurm.runs_per_task = o.runs_per_task;
   const bool slurm = e.backend == "slurm";
   EnsureDirectory(out);
   if (slurm) {

@@ -33,6 +33,7 @@ struct ExperimentOptions {
   std::string backend;       ///< "" : the file's backend: (default local); local or slurm
   std::string partition;     ///< --partition: overrides slurm.partition
   int max_parallel = 0;      ///< --max-parallel: overrides slurm.max_parallel
+  int runs_per_task = 0;     ///< --runs-per-task: overrides slurm.runs_per_task
 };
 
 /// Returns the process exit code: 0 when every run succeeded, 3 when some failed.

@@ -296,18 +296,23 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
   std::vector<Task> tasks;
   std::vector<std::string> job_ids;
   int chunk_no = 0;
-  for (std::size_t first = 0; first < todo.size(); first += kMaxArrayTasks) {
-    const std::size_t count = std::min(kMaxArrayTasks, todo.size() - first);
+  // A task runs `per` jobs one after the other (slurm.runs_per_task): fewer,
+  // longer tasks when the runs are short, so that Slurm's start-up of each
+  // task (about a second) is a small part of its time.
+  const std::size_t per = static_cast<std::size_t>(std::max(1, settings.runs_per_task));
+  for (std::size_t first = 0; first < todo.size(); first += kMaxArrayTasks * per) {
+    const std::size_t njobs = std::min(kMaxArrayTasks * per, todo.size() - first);
+    const std::size_t count = (njobs + per - 1) / per;  // array tasks
     std::string dir;
     do dir = out + "/slurm/" + phase + "-" + std::to_string(++chunk_no);
     while (fs::exists(dir));
     EnsureDirectory(dir);
     json list = json::array();
-    for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t k = 0; k < njobs; ++k) {
       const Job& j = jobs[todo[first + k]];
       list.push_back({{"name", j.name}, {"argv", j.argv}, {"log", j.log_file}, {"status", j.status_file}});
     }
-    WriteFileAtomically(dir + "/tasks.json", list.dump(1) + "\n");
+    WriteFileAtomically(dir + "/tasks.json", json{{"runs_per_task", per}, {"jobs", list}}.dump(1) + "\n");
     std::string script = "#!/bin/sh\n";
     auto opt = [&](const std::string& o) { script += "#SBATCH " + o + "\n"; };
     opt("--job-name=kestrel-" + phase);
@@ -343,8 +348,8 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
       throw Error("sbatch " + dir + "/job.sbatch failed (exit " + std::to_string(c.code) + "): " +
                   Trim(c.err + c.out));
     job_ids.push_back(id);
-    for (std::size_t k = 0; k < count; ++k)
-      tasks.push_back({todo[first + k], id + "_" + std::to_string(k), dir + "/task_" + std::to_string(k) + ".out"});
+    for (std::size_t k = 0; k < njobs; ++k)
+      tasks.push_back({todo[first + k], id + "_" + std::to_string(k / per), dir + "/task_" + std::to_string(k / per) + ".out"});
   }
 
   int failures = 0;
@@ -424,33 +429,45 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
 int SlurmTaskMain(const std::string& tasks_file, long index) {
   std::ifstream in(tasks_file);
   if (!in) throw Error(tasks_file + ": cannot read the task list");
-  json list;
+  json doc;
   try {
-    list = json::parse(in);
+    doc = json::parse(in);
   } catch (const json::exception& e) {
     throw Error(tasks_file + ": not a task list: " + e.what());
   }
-  if (!list.is_array() || index < 0 || index >= static_cast<long>(list.size()))
-    throw Error(tasks_file + ": no task " + std::to_string(index) + " (the list has " + std::to_string(list.size()) + ")");
-  const json& t = list[static_cast<std::size_t>(index)];
-  Job job;
-  try {
-    job.name = t.at("name").get<std::string>();
-    job.argv = t.at("argv").get<std::vector<std::string>>();
-    job.log_file = t.at("log").get<std::string>();
-    job.status_file = t.at("status").get<std::string>();
-  } catch (const json::exception& e) {
-    throw Error(tasks_file + ": task " + std::to_string(index) + ": " + e.what());
-  }
-  if (job.argv.empty()) throw Error(tasks_file + ": task " + std::to_string(index) + " has no command");
-  JobResult r = RunOneJob(job);
+  if (!doc.is_object() || !doc.contains("jobs") || !doc["jobs"].is_array() || !doc.contains("runs_per_task") ||
+      !doc["runs_per_task"].is_number_unsigned() || doc["runs_per_task"].get<std::size_t>() < 1)
+    throw Error(tasks_file + ": not a task list ({runs_per_task, jobs: [...]})");
+  const json& list = doc["jobs"];
+  const std::size_t per = doc["runs_per_task"].get<std::size_t>();
+  if (index < 0 || static_cast<std::size_t>(index) * per >= list.size())
+    throw Error(tasks_file + ": no task " + std::to_string(index) + " (the list has " + std::to_string(list.size()) +
+                " jobs, " + std::to_string(per) + " a task)");
   char host[256] = "";
   ::gethostname(host, sizeof host - 1);
   const char* array_job = std::getenv("SLURM_ARRAY_JOB_ID");
-  r.where = "slurm " + std::string(array_job ? array_job : "?") + "_" + std::to_string(index) + " on " + host;
-  WriteFileAtomically(job.status_file,
-                      json{{"exit_code", r.exit_code}, {"seconds", r.seconds}, {"where", r.where}}.dump() + "\n");
-  return r.exit_code >= 0 ? std::min(r.exit_code, 255) : 128 + std::min(-r.exit_code, 127);
+  int worst = 0;
+  const std::size_t first = static_cast<std::size_t>(index) * per;
+  for (std::size_t k = first; k < list.size() && k < first + per; ++k) {
+    const json& t = list[k];
+    Job job;
+    try {
+      job.name = t.at("name").get<std::string>();
+      job.argv = t.at("argv").get<std::vector<std::string>>();
+      job.log_file = t.at("log").get<std::string>();
+      job.status_file = t.at("status").get<std::string>();
+    } catch (const json::exception& e) {
+      throw Error(tasks_file + ": job " + std::to_string(k) + ": " + e.what());
+    }
+    if (job.argv.empty()) throw Error(tasks_file + ": job " + std::to_string(k) + " has no command");
+    JobResult r = RunOneJob(job);
+    r.where = "slurm " + std::string(array_job ? array_job : "?") + "_" + std::to_string(index) + " on " + host;
+    WriteFileAtomically(job.status_file,
+                        json{{"exit_code", r.exit_code}, {"seconds", r.seconds}, {"where", r.where}}.dump() + "\n");
+    const int code = r.exit_code >= 0 ? std::min(r.exit_code, 255) : 128 + std::min(-r.exit_code, 127);
+    if (code != 0) worst = code;  // the task's status in Slurm: the last failure, if any
+  }
+  return worst;
 }
 
 }  // namespace kestrel
