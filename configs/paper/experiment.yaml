@@ -15,7 +15,9 @@ seeds: {count: 3, first: 1}
 metrics: {body: uav, frame: ned}
 # Paired tables (tables/paired_{rms,max}): each variant against the one the
 # study's findings compare it with, seed by seed (docs/paper-reproduction.md).
-compare: {baseline: [imu_lidar, imu_lidar_uwb, uwb_alt]}
+compare: {baseline: [imu_lidar, imu_lidar_uwb, uwb_alt, uwb_alt_hover_0.01, uwb_alt_hover_0.05, uwb_alt_vel]}
+# With --backend slurm: runs of ~10 s, four to a task (docs/experiments.md, docs/performance.md 8).
+slurm: {time: "00:20:00", mem: 1G, runs_per_task: 4}
 figures: true
 variants:
   imu_lidar:

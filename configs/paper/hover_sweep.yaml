@@ -1,7 +1,7 @@
 # A sensitivity study: the hover factor's sigma from 0.005 to 0.2 m/s (six
 # values, evenly spaced in the logarithm) on IMU + LiDAR + UWB + altimeter,
 # each seed compared with the same pipeline without hover.
-# Run: kestrel experiment configs/paper/hover_sweep.yaml            (about 6 min on 2 cores)
+# Run: kestrel experiment configs/paper/hover_sweep.yaml            (about 10 min on 2 cores)
 #      kestrel experiment configs/paper/hover_sweep.yaml --backend slurm -o /shared/...   (docs/experiments.md)
 kestrel_experiment: 1
 name: hover_sweep
@@ -16,7 +16,7 @@ seeds: {count: 10, first: 1}
 metrics: {body: uav, frame: ned}
 figures: true
 compare: {baseline: uwb_alt}
-slurm: {time: "00:10:00", mem: 1G}
+slurm: {time: "00:10:00", mem: 1G, runs_per_task: 4}   # runs of ~10 s: four a task (docs/performance.md 8)
 variants:
   uwb_alt:
     description: IMU + LiDAR + UWB + altimeter
