@@ -249,7 +249,10 @@ void WaitForEarlierSubmissions(const std::string& out, bool quiet) {
   while (true) {
     const Queue q = Squeue(ids);
     if (!q.ok) {
-      if (++failures >= kSqueueFailuresAllowed) throw Error("squeue failed " + std::to_string(failures) + " times: " + q.error);
+      if (++failures >= kSqueueFailuresAllowed)
+        throw Error("squeue failed " + std::to_string(failures) + " times in a row (" + q.error + "), so it cannot tell "
+                    "whether the tasks of earlier Slurm submissions (" + out + "/slurm/jobs.txt) still run: check that "
+                    "squeue reaches the cluster (SLURM_CONF), or scancel those jobs and remove the file");
       Sleep(PollSeconds());
       continue;
     }
