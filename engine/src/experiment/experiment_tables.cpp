@@ -43,6 +43,22 @@ std::string Escape(const std::string& s) {
   return o;
 }
 
+// "| title | n | h1 | ... |" and its rule: the head of every Markdown table.
+std::string MarkdownHead(const std::string& title, const std::vector<std::string>& headers) {
+  std::string md = "| " + title + " | n |";
+  for (const auto& h : headers) md += " " + h + " |";
+  md += "\n|---|---|";
+  for (std::size_t i = 0; i < headers.size(); ++i) md += "---|";
+  return md + "\n";
+}
+
+// " & h1 & ... \\ \midrule": the column heads after "Measurement updates".
+std::string LatexHeads(const std::vector<std::string>& headers) {
+  std::string tex;
+  for (const auto& h : headers) tex += " & " + h;
+  return tex + " \\\\\n\\midrule\n";
+}
+
 std::string Fmt4(double v) {
   if (!std::isfinite(v)) return "--";
   char b[32];
@@ -92,18 +108,13 @@ TableSet MakeTables(const std::vector<RunMetrics>& runs, const std::vector<std::
   const auto headers = Headers(frame);
   const auto keys = Keys(frame);
   TableSet t;
-  t.markdown = "| " + title + " | n |";
-  for (const auto& h : headers) t.markdown += " " + h + " |";
-  t.markdown += "\n|---|---|";
-  for (std::size_t i = 0; i < headers.size(); ++i) t.markdown += "---|";
-  t.markdown += "\n";
+  t.markdown = MarkdownHead(title, headers);
   t.csv = "variant,n";
   for (const auto& k : keys) t.csv += "," + k + "_mean," + k + "_std";
   t.csv += "\n";
   t.latex = "% " + title + " (mean, with the standard deviation over seeds in parentheses)\n"
             "\\begin{tabular}{l" + std::string(kMetricColumns, 'r') + "}\n\\toprule\nMeasurement updates";
-  for (const auto& h : headers) t.latex += " & " + h;
-  t.latex += " \\\\\n\\midrule\n";
+  t.latex += LatexHeads(headers);
   for (const auto& v : variants) {
     Cell cells[kMetricColumns];
     int n = 0;
@@ -151,11 +162,7 @@ TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector
     if (r.ok && r.variant == baseline) base[r.seed] = &r;
   const std::string title = std::string(which == "max" ? "max" : "RMS") + " error minus " + baseline + "'s, paired by seed";
   TableSet t;
-  t.markdown = "| " + title + " | n |";
-  for (const auto& h : headers) t.markdown += " " + h + " |";
-  t.markdown += "\n|---|---|";
-  for (std::size_t i = 0; i < headers.size(); ++i) t.markdown += "---|";
-  t.markdown += "\n";
+  t.markdown = MarkdownHead(title, headers);
   t.csv = "variant,baseline,n";
   for (const auto& k : keys)
     t.csv += "," + k + "_diff_mean," + k + "_ci_low," + k + "_ci_high," + k + "_wilcoxon_p," + k + "_better";
@@ -163,8 +170,7 @@ TableSet MakePairedTables(const std::vector<RunMetrics>& runs, const std::vector
   t.latex = "% " + title + ": mean difference [" + level + " confidence interval], Wilcoxon signed-rank p-value,\n"
             "% seeds on which the variant is better (lower error) of the seeds paired\n"
             "\\begin{tabular}{l" + std::string(kMetricColumns, 'l') + "}\n\\toprule\nMeasurement updates";
-  for (const auto& h : headers) t.latex += " & " + h;
-  t.latex += " \\\\\n\\midrule\n";
+  t.latex += LatexHeads(headers);
   for (const auto& v : variants) {
     if (v == baseline) continue;
     PairedComparison c[kMetricColumns];
