@@ -62,4 +62,4 @@ target_link_libraries(kestrel_rosbag_deps INTERFACE
   ${KESTREL_ROSBAG_CPP_COMMON_LIBRARY} ${KESTREL_ROSBAG_CONSOLE_BRIDGE_LIBRARY})
 
 kestrel_add_plugin(rosbag_source SOURCES rosbag_source.cpp bag_format_check.cpp ros_messages.cpp plugin.cpp
-  LIBRARIES kestrel_rosbag_deps)
+  LIBRARIES kestrel_rosbag_deps kestrel_ros_common)
