@@ -9,6 +9,7 @@ add_subdirectory(mat_source)
 add_subdirectory(orientation_prior)
 add_subdirectory(position_prior)
 add_subdirectory(ros_common)
+add_subdirectory(rosbag2_source)  # ROS 2 bags: Debian's libsqlite3, libzstd, liblz4 (scripts/install-deps.sh)
 add_subdirectory(streams)
 # Optional: built only when librosbag_storage and the ROS message headers are found
 # (rosbag_source/CMakeLists.txt prints why when they are not); sets KESTREL_HAVE_ROSBAG.

@@ -119,6 +119,11 @@ ParamSchema OutputSchema() {
   s.Bool("bag", "write a ROS1 bag with standard messages").Default(true);
   s.Bool("csv", "write the CSV layout (one file per stream)").Default(false);
   s.String("bag_name", "bag file name inside the output folder").Default("uav_ugv.bag");
+  s.Bool("rosbag2", "write a ROS 2 bag (a folder: metadata.yaml and one storage file) with the same messages")
+      .Default(false);
+  s.String("rosbag2_name", "ROS 2 bag folder name inside the output folder").Default("uav_ugv_ros2");
+  s.Enum("rosbag2_storage", {"mcap", "sqlite3"}, "the ROS 2 bag's storage: MCAP (zstd chunks) or SQLite")
+      .Default("mcap");
   return s;
 }
 
@@ -242,10 +247,15 @@ ScenarioSpec ToSpec(const Params& p) {
   const Params& h = p.Struct("hover_flag");
   sp.hover_flag = {h.Double("rate_hz"), h.Double("latency"), h.Double("false_rate")};
   const Params& o = p.Struct("output");
-  sp.output = {o.Bool("bag"), o.Bool("csv"), o.String("bag_name")};
-  if (!sp.output.bag && !sp.output.csv) o.Fail("bag", "nothing to write: set output.bag or output.csv");
+  sp.output = {o.Bool("bag"), o.Bool("csv"), o.String("bag_name"), o.Bool("rosbag2"), o.String("rosbag2_name"),
+               o.String("rosbag2_storage")};
+  if (!sp.output.bag && !sp.output.csv && !sp.output.rosbag2)
+    o.Fail("bag", "nothing to write: set output.bag, output.rosbag2 or output.csv");
   if (sp.output.bag_name.empty() || sp.output.bag_name.find('/') != std::string::npos)
     o.Fail("bag_name", "expected a file name without folders");
+  if (sp.output.rosbag2_name.empty() || sp.output.rosbag2_name.find('/') != std::string::npos ||
+      sp.output.rosbag2_name == "." || sp.output.rosbag2_name == "..")
+    o.Fail("rosbag2_name", "expected a folder name without '/'");
   return sp;
 }
 

@@ -55,6 +55,9 @@ struct HoverFlagSpec {
 struct OutputSpec {
   bool bag = true, csv = false;
   std::string bag_name = "uav_ugv.bag";
+  bool rosbag2 = false;                   ///< also write a ROS 2 bag folder (bag2_writer.hpp)
+  std::string rosbag2_name = "uav_ugv_ros2";
+  std::string rosbag2_storage = "mcap";   ///< or "sqlite3"
 };
 
 struct ScenarioSpec {

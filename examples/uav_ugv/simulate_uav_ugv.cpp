@@ -6,7 +6,8 @@
 // which calls
 //   kestrel-uav-ugv-sim SCENARIO.yaml -o OUT [--seed N] [--set key=value]...
 // (SCENARIO may be left out: the defaults are the study's set-up). Writes
-// OUT/uav_ugv.bag (ROS1, standard messages) and/or the CSV layout, the resolved
+// OUT/uav_ugv.bag (ROS1, standard messages), OUT/uav_ugv_ros2/ (ROS 2, output.rosbag2)
+// and/or the CSV layout, the resolved
 // scenario (OUT/scenario.yaml: rerunning it gives the same data) and
 // OUT/simulation.json (counts and statistics of the realisation).
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bag2_writer.hpp"
 #include "bag_writer.hpp"
 #include "csv_writer.hpp"
 #include "io/atomic_file.hpp"
@@ -110,11 +112,15 @@ int main(int argc, char** argv) {
     WriteFileAtomically(out + "/scenario.yaml", yaml.str());
     if (spec.output.csv) sim::WriteCsv(data, out);
     if (spec.output.bag) sim::WriteBag(data, out + "/" + spec.output.bag_name);
+    if (spec.output.rosbag2) sim::WriteBag2(data, out + "/" + spec.output.rosbag2_name, spec.output.rosbag2_storage);
     WriteFileAtomically(out + "/simulation.json", Json(data, spec));
 
     std::cout << "wrote " << sim::ShortestDecimal(spec.duration) << " s (seed " << spec.seed << ") to " << out << ":";
     if (spec.output.bag) std::cout << " " << spec.output.bag_name;
-    if (spec.output.csv) std::cout << (spec.output.bag ? " +" : "") << " CSV";
+    if (spec.output.rosbag2)
+      std::cout << (spec.output.bag ? " +" : "") << " " << spec.output.rosbag2_name << "/ (ROS 2, "
+                << spec.output.rosbag2_storage << ")";
+    if (spec.output.csv) std::cout << (spec.output.bag || spec.output.rosbag2 ? " +" : "") << " CSV";
     std::cout << "\n ";
     for (const auto& s : data.streams) std::cout << " " << s.name << " " << s.stamps.size();
     std::cout << "\n ";

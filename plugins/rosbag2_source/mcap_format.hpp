@@ -1,0 +1,19 @@
+// MCAP's constants (https://mcap.dev/spec), for the reader and the writer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace kestrel::rosbag2::mcap {
+
+constexpr std::uint8_t kMagic[] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+constexpr std::size_t kMagicSize = sizeof kMagic;
+
+struct Op {
+  static constexpr std::uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
+                                kChunk = 0x06, kMessageIndex = 0x07, kChunkIndex = 0x08, kAttachment = 0x09,
+                                kAttachmentIndex = 0x0A, kStatistics = 0x0B, kMetadata = 0x0C,
+                                kMetadataIndex = 0x0D, kSummaryOffset = 0x0E, kDataEnd = 0x0F;
+};
+
+}  // namespace kestrel::rosbag2::mcap
