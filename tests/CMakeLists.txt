@@ -101,6 +101,11 @@ if(TARGET rosbag_source)
     KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}")
 endif()
 
+# The rosbag2 data source (always built: Debian's libsqlite3, libzstd, liblz4).
+pkg_check_modules(KESTREL_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+kestrel_test(rosbag2_tests plugins/rosbag2_source_test.cpp
+  LIBS kestrel_rosbag2_io PkgConfig::KESTREL_TEST_SQLITE3)
+
 # The simulator: the study's motion (HoverScenario, through kestrel_uav_ugv_sim_io),
 # its sensor models, and its CSV and bag writers read back through the csv and
 # rosbag sources (the bag half is skipped when the rosbag source is not built).

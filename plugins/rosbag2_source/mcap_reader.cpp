@@ -157,10 +157,8 @@ class McapReader final : public StorageReader {
         LoadChunk(c.offset, len);
         continue;
       }
-      // No chunk index: a linear scan of the data section.
-      if (!NextLinear(out)) return false;
-      if (in_chunk_) continue;
-      return true;
+      // No chunk index: a linear scan of the data section (it enters chunks itself).
+      return NextLinear(out);
     }
   }
 
