@@ -105,6 +105,19 @@ endif()
 pkg_check_modules(KESTREL_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 kestrel_test(rosbag2_tests plugins/rosbag2_source_test.cpp
   LIBS kestrel_rosbag2_io PkgConfig::KESTREL_TEST_SQLITE3)
+# Interoperability: bags written by npm's @mcap/core, @foxglove/rosmsg2-serialization and sql.js
+# (tests/rosbag2/interop, installed into the build tree by `npm ci`), read bit-exactly.
+# Skipped (77) without Node.js or the npm registry.
+add_executable(rosbag2_interop_check rosbag2/interop_check.cpp)
+set_target_properties(rosbag2_interop_check PROPERTIES OUTPUT_NAME rosbag2-interop-check)
+target_link_libraries(rosbag2_interop_check PRIVATE kestrel_rosbag2_io kestrel_internal kestrel_test_support
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(rosbag2_interop_check PRIVATE ${KESTREL_TEST_DEFINITIONS})
+add_dependencies(rosbag2_interop_check rosbag2_source)
+add_test(NAME rosbag2_interop
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rosbag2/interop_test.sh ${CMAKE_BINARY_DIR}/rosbag2-interop-npm
+          ${CMAKE_CURRENT_BINARY_DIR}/rosbag2-interop-bags $<TARGET_FILE:rosbag2_interop_check>)
+set_tests_properties(rosbag2_interop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The simulator: the study's motion (HoverScenario, through kestrel_uav_ugv_sim_io),
 # its sensor models, and its CSV and bag writers read back through the csv and
