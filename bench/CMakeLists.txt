@@ -1,6 +1,12 @@
 # Micro-benchmarks (Google Benchmark, Debian libbenchmark-dev). Built by default
 # when the package is present; run by scripts/bench.sh, never by the test suite.
 # docs/performance.md has the figures.
+# The data sources' read throughput on one recording (a bench command that prints a table;
+# scripts/bench-bags.sh): the rosbag2 source against the ROS1 rosbag source.
+add_executable(kestrel_bench_bag_read bag_read_bench.cpp)
+target_link_libraries(kestrel_bench_bag_read PRIVATE kestrel_rosbag2_io kestrel_internal)
+add_dependencies(kestrel_bench_bag_read rosbag2_source)
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(WARNING "Kestrel: Google Benchmark not found (Debian package libbenchmark-dev; "

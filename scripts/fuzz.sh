@@ -2,7 +2,7 @@
 # Fuzzes one of Kestrel's input readers with libFuzzer (clang -fsanitize=fuzzer,
 # with AddressSanitizer and UndefinedBehaviorSanitizer); docs/reliability.md.
 #   scripts/fuzz.sh TARGET SECONDS [libFuzzer flags...]
-#   TARGET: pipeline | csv | bag | experiment       (tests/fuzz/<target>_fuzz.cpp)
+#   TARGET: pipeline | csv | bag | mcap | experiment (tests/fuzz/<target>_fuzz.cpp)
 #   SECONDS 0: no fuzzing; triage, store and report what the last run left
 # Builds into build-fuzz/ ($KESTREL_FUZZ_BUILD_DIR; never build/), seeds a
 # working corpus (build-fuzz/corpus/<target>) from the stored one
@@ -22,11 +22,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$(pwd)
-target="${1:?usage: scripts/fuzz.sh pipeline|csv|bag|experiment SECONDS [libFuzzer flags...]}"
+target="${1:?usage: scripts/fuzz.sh pipeline|csv|bag|mcap|experiment SECONDS [libFuzzer flags...]}"
 seconds="${2:?usage: scripts/fuzz.sh TARGET SECONDS}"
 shift 2
-case "$target" in pipeline | csv | bag | experiment) ;; *)
-  echo "fuzz: unknown target '$target' (pipeline, csv, bag, experiment)" >&2
+case "$target" in pipeline | csv | bag | mcap | experiment) ;; *)
+  echo "fuzz: unknown target '$target' (pipeline, csv, bag, mcap, experiment)" >&2
   exit 2
   ;;
 esac
@@ -46,6 +46,8 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+else
+  cmake -S . -B "$build" >/dev/null  # a new target (make knows only the targets of its last configure)
 fi
 cmake --build "$build" -j "${KESTREL_FUZZ_BUILD_JOBS:-2}" --target "fuzz_$target" kestrel_cli kestrel_figure8_sim \
   kestrel_uav_ugv_sim >/dev/null

@@ -15,10 +15,14 @@ packages=(
   python3-matplotlib python3-numpy   # scripts/kestrel_figures.py (tests/sdk/figures_smoke.sh)
   python3-scipy           # tests/experiment: the Wilcoxon test against scipy.stats.wilcoxon
   slurm-wlm munge         # the Slurm backend's test on a single-node cluster (tests/slurm)
+  libsqlite3-dev libzstd-dev liblz4-dev zlib1g-dev   # ROS 2 bags: SQLite and MCAP storage (plugins/rosbag2_source)
+  nodejs                  # tests/rosbag2/interop: an independent ROS 2 bag writer (npm packages, test time only)
   # optional rosbag data source (plugins/rosbag_source): librosbag_storage and ROS1 message headers
   librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev
 )
+# npm comes with NodeSource's nodejs; Debian packages it apart.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

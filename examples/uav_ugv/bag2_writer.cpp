@@ -117,7 +117,8 @@ std::vector<std::uint8_t> Serialise(const SimStream& s, std::size_t i) {
 
 }  // namespace
 
-void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage) {
+void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage,
+               const std::string& compression) {
   constexpr Time kMax = static_cast<Time>(std::numeric_limits<std::int32_t>::max()) * kNanosPerSecond;
   std::vector<std::tuple<Time, std::size_t, std::size_t>> order;  // stamp, stream, sample
   for (std::size_t k = 0; k < data.streams.size(); ++k) {
@@ -134,7 +135,9 @@ void WriteBag2(const SimData& data, const std::string& folder, const std::string
   }
   std::sort(order.begin(), order.end());
   rosbag2::McapWriteOptions o;
-  o.compression = rosbag2::McapCompression::kZstd;
+  o.compression = compression == "lz4"    ? rosbag2::McapCompression::kLz4
+                  : compression == "none" ? rosbag2::McapCompression::kNone
+                                          : rosbag2::McapCompression::kZstd;
   rosbag2::Bag2Writer bag(folder, storage, o);
   for (const SimStream& s : data.streams)
     if (s.in_bag) bag.AddTopic(s.topic, TypeOf(s.kind), m2::Definition(TypeOf(s.kind)));

@@ -13,8 +13,9 @@
 namespace kestrel::sim {
 
 /// Writes the bag folder `folder` (atomically: `<folder>.tmp/` renamed when complete). storage:
-/// "mcap" or "sqlite3". Throws kestrel::Error naming the folder and the stream that cannot be
+/// "mcap" or "sqlite3"; compression (MCAP chunks): "zstd", "lz4" or "none". Throws kestrel::Error naming the folder and the stream that cannot be
 /// written (a stamp out of range, kBias with in_bag).
-void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage);
+void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage,
+               const std::string& compression = "zstd");
 
 }  // namespace kestrel::sim

@@ -122,8 +122,9 @@ ParamSchema OutputSchema() {
   s.Bool("rosbag2", "write a ROS 2 bag (a folder: metadata.yaml and one storage file) with the same messages")
       .Default(false);
   s.String("rosbag2_name", "ROS 2 bag folder name inside the output folder").Default("uav_ugv_ros2");
-  s.Enum("rosbag2_storage", {"mcap", "sqlite3"}, "the ROS 2 bag's storage: MCAP (zstd chunks) or SQLite")
+  s.Enum("rosbag2_storage", {"mcap", "sqlite3"}, "the ROS 2 bag's storage: MCAP (chunked, with a summary) or SQLite")
       .Default("mcap");
+  s.Enum("rosbag2_compression", {"zstd", "lz4", "none"}, "MCAP chunk compression").Default("zstd");
   return s;
 }
 
@@ -248,7 +249,7 @@ ScenarioSpec ToSpec(const Params& p) {
   sp.hover_flag = {h.Double("rate_hz"), h.Double("latency"), h.Double("false_rate")};
   const Params& o = p.Struct("output");
   sp.output = {o.Bool("bag"), o.Bool("csv"), o.String("bag_name"), o.Bool("rosbag2"), o.String("rosbag2_name"),
-               o.String("rosbag2_storage")};
+               o.String("rosbag2_storage"), o.String("rosbag2_compression")};
   if (!sp.output.bag && !sp.output.csv && !sp.output.rosbag2)
     o.Fail("bag", "nothing to write: set output.bag, output.rosbag2 or output.csv");
   if (sp.output.bag_name.empty() || sp.output.bag_name.find('/') != std::string::npos)

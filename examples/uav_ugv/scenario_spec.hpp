@@ -58,6 +58,7 @@ struct OutputSpec {
   bool rosbag2 = false;                   ///< also write a ROS 2 bag folder (bag2_writer.hpp)
   std::string rosbag2_name = "uav_ugv_ros2";
   std::string rosbag2_storage = "mcap";   ///< or "sqlite3"
+  std::string rosbag2_compression = "zstd";  ///< MCAP chunks: zstd, lz4 or none
 };
 
 struct ScenarioSpec {

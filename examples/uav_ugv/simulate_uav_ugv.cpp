@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
     WriteFileAtomically(out + "/scenario.yaml", yaml.str());
     if (spec.output.csv) sim::WriteCsv(data, out);
     if (spec.output.bag) sim::WriteBag(data, out + "/" + spec.output.bag_name);
-    if (spec.output.rosbag2) sim::WriteBag2(data, out + "/" + spec.output.rosbag2_name, spec.output.rosbag2_storage);
+    if (spec.output.rosbag2) sim::WriteBag2(data, out + "/" + spec.output.rosbag2_name, spec.output.rosbag2_storage,
+                                            spec.output.rosbag2_compression);
     WriteFileAtomically(out + "/simulation.json", Json(data, spec));
 
     std::cout << "wrote " << sim::ShortestDecimal(spec.duration) << " s (seed " << spec.seed << ") to " << out << ":";

@@ -171,7 +171,7 @@ class McapReader final : public StorageReader {
   };
 
   bool ReadAt(std::uint64_t off, void* dst, std::size_t n) const {
-    if (off + n > size_) return false;
+    if (off > size_ || n > size_ - off) return false;  // (offsets come from the file: no overflow)
     auto* p = static_cast<std::uint8_t*>(dst);
     while (n > 0) {
       const ssize_t r = ::pread(fd_, p, n, static_cast<off_t>(off));
@@ -196,7 +196,7 @@ class McapReader final : public StorageReader {
   /// The content of the record at `off` (of length `len`) into `buf`; a record that runs past
   /// the end of the file is an error naming its kind and offset.
   void Content(std::uint64_t off, std::uint8_t op, std::uint64_t len, std::vector<std::uint8_t>* buf) const {
-    if (len > size_ || off + 9 + len > size_)
+    if (off > size_ || len > size_ || 9 + len > size_ - off)
       throw DataError(path_ + ": truncated or damaged MCAP: the " + OpName(op) + " record at byte " + std::to_string(off) +
                       " claims " + std::to_string(len) + " bytes, past the end of the file (" + std::to_string(size_) +
                       " bytes)");
@@ -241,7 +241,7 @@ class McapReader final : public StorageReader {
     for (std::uint64_t off = summary_start; off < footer;) {
       if (!RecordAt(off, &op, &len))
         throw DataError(path_ + ": damaged MCAP: a summary record header at byte " + std::to_string(off) + " is cut off");
-      if (off + 9 + len > footer)
+      if (len > footer || 9 + len > footer - off)
         throw DataError(path_ + ": damaged MCAP: the " + std::string(OpName(op)) + " summary record at byte " +
                         std::to_string(off) + " claims " + std::to_string(len) + " bytes, past the footer");
       if (op == Op::kSchema || op == Op::kChannel || op == Op::kChunkIndex || op == Op::kStatistics) {
@@ -321,7 +321,7 @@ class McapReader final : public StorageReader {
         scan_pos_ = end;
         return false;
       }
-      if (len > size_ || off + 9 + len > size_)
+      if (len > size_ || 9 + len > size_ - off)
         throw DataError(path_ + ": truncated or damaged MCAP: the " + OpName(op) + " record at byte " +
                         std::to_string(off) + " claims " + std::to_string(len) + " bytes, past the end of the file (" +
                         std::to_string(size_) + " bytes)");

@@ -1,7 +1,7 @@
 # Fuzz targets (docs/reliability.md). With KESTREL_FUZZ=ON (clang; scripts/fuzz.sh)
 # each is a libFuzzer binary fuzz_<target>; otherwise each is built with
 # replay_main.cpp as fuzz_<target>_replay and ctest replays its stored corpus.
-set(KESTREL_FUZZ_TARGETS pipeline csv bag experiment)
+set(KESTREL_FUZZ_TARGETS pipeline csv bag mcap experiment)
 set(fuzz_sources_experiment
   ${PROJECT_SOURCE_DIR}/engine/src/experiment/experiment_config.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/experiment/scenario_file.cpp
@@ -17,9 +17,12 @@ foreach(t ${KESTREL_FUZZ_TARGETS})
       continue()
     endif()
     set(plugins rosbag_source)
+  elseif(t STREQUAL "mcap")
+    set(plugins rosbag2_source)
   elseif(t STREQUAL "pipeline" OR t STREQUAL "experiment")
     set(plugins csv_source position_prior imu_preintegration uwb_range altimeter hover velocity
-      orientation_prior gnss_position decimate outage time_window add_noise scale stationary_detector mat)
+      orientation_prior gnss_position decimate outage time_window add_noise scale stationary_detector mat
+      rosbag2_source)
     if(TARGET rosbag_source)
       list(APPEND plugins rosbag_source)
     endif()
