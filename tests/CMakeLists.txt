@@ -96,9 +96,10 @@ if(TARGET rosbag_source)
     ${PLUGIN_DIR}/rosbag_source/bag_format_check.cpp
     LIBS kestrel_rosbag_deps
     INCLUDES ${PLUGIN_DIR})
-  add_dependencies(rosbag_tests rosbag_source)
+  add_dependencies(rosbag_tests rosbag_source rosbag2_source kestrel_ros1_to_ros2)
   target_compile_definitions(rosbag_tests PRIVATE
-    KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}")
+    KESTREL_ROSBAG_TEST1_BAG="${KESTREL_ROSBAG_TEST1_BAG}"
+    KESTREL_ROS1_TO_ROS2_BIN="$<TARGET_FILE:kestrel_ros1_to_ros2>")
 endif()
 
 # The rosbag2 data source (always built: Debian's libsqlite3, libzstd, liblz4).

@@ -404,7 +404,7 @@ class McapReader final : public StorageReader {
       if (csize != usize)
         throw DataError(where() + " is uncompressed but its sizes differ (" + std::to_string(csize) + " and " +
                         std::to_string(usize) + " bytes): damaged");
-      std::memcpy(chunk_.data(), src, usize);
+      if (usize > 0) std::memcpy(chunk_.data(), src, usize);  // (an empty chunk: data() may be null)
     } else if (compression == "zstd") {
       const std::size_t r = ZSTD_decompress(chunk_.data(), usize, src, csize);
       if (ZSTD_isError(r) || r != usize)

@@ -39,6 +39,11 @@ to list its topics and once to read. Chunk CRCs are checked. *SQLite* (.db3): th
 with the file: one chunk, or one row, at a time. Bag-level compression: `compression_mode:
 MESSAGE` with zstd is undone per message; `FILE` is refused (decompress the bag first).
 
+**Converting ROS1 bags.** `kestrel-ros1-to-ros2 IN.bag OUT_FOLDER [--storage mcap|sqlite3]
+[--compression zstd|lz4|none]` (built with the `rosbag` source) writes a ROS1 bag's topics of
+the types below as a ROS 2 bag, keeping topic names and receive times: the same pipeline then
+gives the same trajectory from either bag (tested on robot_localization's test1.bag).
+
 **Messages.** Messages must be CDR (`serialization_format: cdr`, the ROS 2 default), little or
 big endian. ROS 2 type names (`sensor_msgs/msg/Imu`) map to the table below; trailing bytes
 after the fields this source reads are ignored (a newer distribution's added fields).

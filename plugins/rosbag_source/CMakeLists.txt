@@ -63,3 +63,11 @@ target_link_libraries(kestrel_rosbag_deps INTERFACE
 
 kestrel_add_plugin(rosbag_source SOURCES rosbag_source.cpp bag_format_check.cpp ros_messages.cpp plugin.cpp
   LIBRARIES kestrel_rosbag_deps kestrel_ros_common)
+
+# kestrel-ros1-to-ros2: a ROS1 bag's supported topics as a ROS 2 bag folder (the ROS1 wire
+# format read into the ROS 2 message structs of kestrel_rosbag2_io, written as CDR).
+add_executable(kestrel_ros1_to_ros2 ros1_to_ros2.cpp ros_messages.cpp bag_format_check.cpp)
+set_target_properties(kestrel_ros1_to_ros2 PROPERTIES OUTPUT_NAME kestrel-ros1-to-ros2
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(kestrel_ros1_to_ros2 PRIVATE kestrel_rosbag_deps kestrel_rosbag2_io kestrel CLI11::CLI11)
+install(TARGETS kestrel_ros1_to_ros2 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

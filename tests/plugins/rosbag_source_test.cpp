@@ -753,5 +753,65 @@ TEST_F(RosbagSourceTest, StudyPipelineOnTheSimulatorsBagEqualsItsCsvExport) {
   EXPECT_EQ(metrics("out_csv"), metrics("out_bag"));
 }
 
+// kestrel-ros1-to-ros2 on a bag of every supported type: the rosbag2 source reads from the
+// converted bag exactly the measurements the rosbag source reads from the original (the
+// unsupported std_msgs/Int32 topic is left out and listed).
+TEST_F(RosbagSourceTest, TheConverterToRos2KeepsEveryMeasurementExactly) {
+  WriteAllTypesBag(dir_.File("all.bag"));
+  auto conv = test::RunCommand(std::string(KESTREL_ROS1_TO_ROS2_BIN) + " " + dir_.File("all.bag") + " " + dir_.File("all2"));
+  ASSERT_EQ(conv.exit_code, 0) << conv.output;
+  EXPECT_NE(conv.output.find("left out /int: std_msgs/Int32"), std::string::npos) << conv.output;
+  const std::string topics = "topics:\n"
+                             "  /imu: {type: imu, frame_id: imu_link}\n"
+                             "  /orientation: {ros_topic: /imu, type: orientation}\n"
+                             "  /point: {type: position}\n"
+                             "  /pose: {type: pose}\n"
+                             "  /posecov: {type: pose}\n"
+                             "  /odom: {type: velocity, frame_id: base_link}\n"
+                             "  /twist: {type: velocity}\n"
+                             "  /range: {type: range}\n"
+                             "  /flag: {type: flag}\n"
+                             "  /mode: {type: mode}\n"
+                             "  /f64: {type: scalar}\n"
+                             "  /f32: {type: scalar}\n"
+                             "  /fix: {type: geodetic}\n";
+  const auto ros1 = ReadAll("file: all.bag\n" + topics);
+  auto s2 = test::OpenSource(registry_, "rosbag2", dir_.File("p2.yaml"), "file: all2\n" + topics);
+  std::vector<Measurement> ros2;
+  while (auto m = s2->Next()) ros2.push_back(std::move(*m));
+  ASSERT_EQ(ros1.size(), 26u);
+  ASSERT_EQ(ros2.size(), ros1.size());
+  for (std::size_t k = 0; k < ros1.size(); ++k) {
+    SCOPED_TRACE(ros1[k].origin);
+    EXPECT_EQ(ros2[k].topic, ros1[k].topic);
+    EXPECT_EQ(ros2[k].stamp, ros1[k].stamp);
+    EXPECT_EQ(ros2[k].values, ros1[k].values);
+    EXPECT_EQ(ros2[k].label, ros1[k].label);
+    EXPECT_EQ(ros2[k].frame_id, ros1[k].frame_id);
+    ASSERT_EQ(ros2[k].covariance.has_value(), ros1[k].covariance.has_value());
+    if (ros1[k].covariance) EXPECT_EQ(*ros2[k].covariance, *ros1[k].covariance);
+  }
+}
+
+// The real test1.bag (robot_localization), converted to ROS 2: its pipeline gives the same
+// trajectory, byte for byte, from both sources.
+TEST_F(RosbagSourceTest, TheRealTest1BagAsRos2GivesTheSameTrajectory) {
+  const std::string bag = KESTREL_ROSBAG_TEST1_BAG;
+  if (bag.empty() || !std::filesystem::exists(bag)) GTEST_SKIP() << "test1.bag not found (../shared/data)";
+  auto conv = test::RunCommand(std::string(KESTREL_ROS1_TO_ROS2_BIN) + " " + bag + " " + dir_.File("t2"));
+  ASSERT_EQ(conv.exit_code, 0) << conv.output;
+  const std::string cfg = std::string(KESTREL_SOURCE_DIR) + "/configs/datasets/robot_localization_test1.yaml";
+  auto a = test::RunCommand(std::string(KESTREL_BIN) + " run " + cfg + " --set data.file=" + bag + " -q -o " + dir_.File("o1"));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  auto b = test::RunCommand(std::string(KESTREL_BIN) + " run " + cfg + " --set data.source=rosbag2 --set data.file=" +
+                            dir_.File("t2") + " -q -o " + dir_.File("o2"));
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  for (const char* f : {"trajectory_husky.tum", "states_husky.csv"}) {
+    const std::string one = test::ReadText(dir_.File(std::string("o1/") + f));
+    EXPECT_GT(one.size(), 10000u) << f;
+    EXPECT_EQ(one, test::ReadText(dir_.File(std::string("o2/") + f))) << f;
+  }
+}
+
 }  // namespace
 }  // namespace kestrel
