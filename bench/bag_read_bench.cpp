@@ -47,7 +47,7 @@ std::uint64_t BytesOf(const std::string& path) {
 /// The data section for `bag`: every topic of the reference bag as its default Kestrel type.
 std::string DataYaml(const std::string& bag, const std::vector<rosbag2::TopicMeta>& topics) {
   const bool ros1 = ros_common::DetectBagKind(bag) == ros_common::BagKind::kRos1;
-  std::string y = std::string("source: ") + (ros1 ? "rosbag" : "rosbag2") + "\nfile: " + bag + "\ntopics:\n";
+  std::string y = std::string("source: ") + (ros1 ? "rosbag" : "rosbag2") + "\nfile: '" + bag + "'\ntopics:\n";
   const auto table = ros_common::Infos(rosbag2::Conversions());
   for (const auto& t : topics) {
     const auto can = ros_common::ProducibleTypes(table, ros_common::Ros1TypeName(t.type));
@@ -121,9 +121,10 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < bags.size(); ++k) {
       yamls.push_back(tmp + "/data_" + std::to_string(k) + ".yaml");
       FILE* f = std::fopen(yamls.back().c_str(), "w");
+      if (!f) throw std::runtime_error(yamls.back() + ": cannot write");
       const std::string y = DataYaml(fs::absolute(bags[k]).string(), reference.Topics());
-      std::fwrite(y.data(), 1, y.size(), f);
-      std::fclose(f);
+      const bool ok = std::fwrite(y.data(), 1, y.size(), f) == y.size();
+      if (std::fclose(f) != 0 || !ok) throw std::runtime_error(yamls.back() + ": cannot write");
     }
     std::vector<std::vector<Figures>> runs(bags.size());
     for (int r = 0; r < repeat; ++r)

@@ -30,11 +30,11 @@ done
 mkdir -p "$out"
 sim() {  # sim NAME SETS...
   local name="$1"; shift
-  if [ ! -e "$out/$name/.done" ]; then
+  if [ "$(cat "$out/$name/.done" 2>/dev/null)" != "$duration $*" ]; then  # made with other settings: again
     echo "+ kestrel simulate ... --set duration=$duration $* -o $out/$name"
     rm -rf "${out:?}/$name"
     "$build/bin/kestrel" simulate configs/scenarios/uav_ugv.yaml --seed 1 --set "duration=$duration" "$@" -o "$out/$name" >/dev/null
-    touch "$out/$name/.done"
+    echo "$duration $*" >"$out/$name/.done"
   fi
 }
 sim mcap --set output.bag=false --set output.rosbag2=true --set output.rosbag2_compression=none

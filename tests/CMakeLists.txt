@@ -104,8 +104,9 @@ endif()
 
 # The rosbag2 data source (always built: Debian's libsqlite3, libzstd, liblz4).
 pkg_check_modules(KESTREL_TEST_SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(KESTREL_TEST_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 kestrel_test(rosbag2_tests plugins/rosbag2_source_test.cpp
-  LIBS kestrel_rosbag2_io PkgConfig::KESTREL_TEST_SQLITE3)
+  LIBS kestrel_rosbag2_io PkgConfig::KESTREL_TEST_SQLITE3 PkgConfig::KESTREL_TEST_ZSTD)
 # Interoperability: bags written by npm's @mcap/core, @foxglove/rosmsg2-serialization and sql.js
 # (tests/rosbag2/interop, installed into the build tree by `npm ci`), read bit-exactly.
 # Skipped (77) without Node.js or the npm registry.

@@ -12,7 +12,8 @@
 
 namespace kestrel::sim {
 
-/// Writes the bag folder `folder` (atomically: `<folder>.tmp/` renamed when complete). storage:
+/// Writes the bag folder `folder` (`<folder>.tmp.<pid>/`, renamed when complete; see
+/// rosbag2::Bag2Writer for what it replaces). storage:
 /// "mcap" or "sqlite3"; compression (MCAP chunks): "zstd", "lz4" or "none". Throws kestrel::Error naming the folder and the stream that cannot be
 /// written (a stamp out of range, kBias with in_bag).
 void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage,

@@ -16,6 +16,13 @@ std::string Ros2TypeName(const std::string& ros_type) {
   return ros_type.substr(0, a) + "/msg" + ros_type.substr(a);
 }
 
+const ConversionInfo* FindConversion(const std::vector<const ConversionInfo*>& table, const std::string& ros_type,
+                                     const std::string& kestrel_type, const std::string& field) {
+  for (const auto* c : table)
+    if (c->ros_type == ros_type && c->kestrel_type == kestrel_type && (field.empty() || c->field == field)) return c;
+  return nullptr;
+}
+
 std::vector<std::string> ProducibleTypes(const std::vector<const ConversionInfo*>& table, const std::string& ros_type) {
   std::vector<std::string> out;
   for (const auto* c : table)

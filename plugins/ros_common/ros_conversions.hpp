@@ -355,16 +355,6 @@ const std::vector<Conversion<typename M::Input>>& ConversionTable() {
   return table;
 }
 
-/// The conversion of `table` for `ros_type` (table spelling) -> `kestrel_type` reading `field`
-/// ("" = the default field); nullptr when there is none.
-template <class C>
-const C* FindConversion(const std::vector<C>& table, const std::string& ros_type, const std::string& kestrel_type,
-                        const std::string& field) {
-  for (const auto& c : table)
-    if (c.ros_type == ros_type && c.kestrel_type == kestrel_type && (field.empty() || c.field == field)) return &c;
-  return nullptr;
-}
-
 /// The descriptions of a table, for the functions below.
 template <class C>
 std::vector<const ConversionInfo*> Infos(const std::vector<C>& table) {
@@ -373,6 +363,10 @@ std::vector<const ConversionInfo*> Infos(const std::vector<C>& table) {
   return out;
 }
 
+/// The conversion for `ros_type` (table spelling) -> `kestrel_type` reading `field` ("" = the
+/// default field); nullptr when there is none.
+const ConversionInfo* FindConversion(const std::vector<const ConversionInfo*>& table, const std::string& ros_type,
+                                     const std::string& kestrel_type, const std::string& field);
 /// Kestrel types `ros_type` can produce (empty when the ROS type is not supported).
 std::vector<std::string> ProducibleTypes(const std::vector<const ConversionInfo*>& table, const std::string& ros_type);
 /// Fields `ros_type` offers for `kestrel_type`.

@@ -61,8 +61,8 @@ seven values.
 **Stamps.** `stamp: header` (default; per topic `stamp:` overrides) uses `header.stamp`,
 `stamp: receive` the time the bag recorded the message. Types without a header (`std_msgs/*`)
 always use the receive time. ROS time (`sec`, `nsec`/`nanosec`) becomes integer nanoseconds
-exactly. A header stamp of 0 (not set by the publisher), or a negative one, is an error. Within
-a topic, stamps must increase.
+exactly. A header stamp of 0 (not set by the publisher) is an error. Within a topic, stamps
+must increase.
 
 **Duplicates.** A message whose stamp equals the previous one's of its stream is an error,
 unless the stream says `duplicates: drop_exact` (an exact copy is dropped; the same stamp with

@@ -20,14 +20,6 @@ Time ReorderWindow(const Params& p) {
   return FromSeconds(window_s);
 }
 
-namespace {
-const ConversionInfo* Find(const std::vector<const ConversionInfo*>& table, const std::string& ros_type,
-                           const std::string& kestrel_type, const std::string& field) {
-  for (const auto* c : table)
-    if (c->ros_type == ros_type && c->kestrel_type == kestrel_type && (field.empty() || c->field == field)) return c;
-  return nullptr;
-}
-}  // namespace
 
 std::vector<TopicInfo> StreamMerger::ConfigureStreams(const Params& p, const std::map<std::string, BagTopic>& in_bag,
                                                       const std::vector<const ConversionInfo*>& table,
@@ -77,13 +69,13 @@ std::vector<TopicInfo> StreamMerger::ConfigureStreams(const Params& p, const std
                    Join(SupportedRosTypes(table, setup.ros2)));
       continue;
     }
-    const ConversionInfo* conv = Find(table, ros_type, ktype, "");
+    const ConversionInfo* conv = FindConversion(table, ros_type, ktype, "");
     if (!conv) {
       sink.Add(tp->Where("type"), tp->KeyPath("type"), where + ", which cannot produce " + ktype + "; it can produce: " + Join(can));
       continue;
     }
     if (!field.empty()) {
-      conv = Find(table, ros_type, ktype, field);
+      conv = FindConversion(table, ros_type, ktype, field);
       if (!conv) {
         sink.Add(tp->Where("field"), tp->KeyPath("field"),
                  where + ": no field '" + field + "' for type " + ktype + "; fields: " +
@@ -151,9 +143,6 @@ void StreamMerger::Queue(Stream& t, Decoded d, Time receive) {
     m.stamp = receive;
   }
   m.stamp += t.offset;
-  if (m.stamp < 0)
-    Fail(t, "stamp " + FormatSeconds(m.stamp) + " s is negative (before 1970" +
-                (t.offset != 0 ? std::string(", after time_offset_s") : std::string()) + ")");
   for (Eigen::Index k = 0; k < m.values.size(); ++k)
     if (!std::isfinite(m.values[k])) {
       const auto* mt = FindMeasurementType(m.type);
@@ -211,8 +200,9 @@ void StreamMerger::Queue(Stream& t, Decoded d, Time receive) {
 std::optional<Measurement> StreamMerger::Next(const std::function<bool()>& read_one) {
   while (true) {
     // Strictly older than the window: equal stamps are all read before any is released.
-    // newest - stamp, not stamp < newest - window: newest is the largest stamp read and stamps
-    // are >= 0, so the difference is in [0, newest] and cannot overflow.
+    // newest - stamp, not stamp < newest - window: newest is the largest stamp read, so the
+    // difference is >= 0, and stamps are ROS times (|sec| < 2^32) plus at most an hour's offset,
+    // so it cannot overflow.
     if (!heap_.empty() && (exhausted_ || *newest_ - heap_.top().m.stamp > window_)) {
       Pending& top = const_cast<Pending&>(heap_.top());
       if (superseded_.erase(top.seq)) {  // replaced by a later message of the same stamp

@@ -44,7 +44,7 @@ struct BagTopic {
 struct Stream {
   std::string name;       ///< the stream's name (the topic the pipeline sees)
   std::string bag_topic;  ///< the bag topic it reads (ros_topic:, default the name)
-  std::string ros_type;   ///< as the bag spells it
+  std::string ros_type;   ///< as the bag spells it (ConversionInfo::ros_type is the table's spelling)
   int rank = 0;           ///< position in name order
   const ConversionInfo* conv = nullptr;  ///< an entry of the source's conversion table
   bool use_header = true;
@@ -122,7 +122,7 @@ class StreamMerger {
     Measurement m;
     int rank = 0;           ///< the stream's position in name order
     std::uint64_t seq = 0;  ///< bag order
-    Stream* stream = nullptr;
+    Stream* stream = nullptr;  ///< into streams_, which does not change after ConfigureStreams
   };
   struct Later {
     bool operator()(const Pending& a, const Pending& b) const {

@@ -1,13 +1,15 @@
 #include "bag2.hpp"
 
 #include <yaml-cpp/yaml.h>
-#include <zstd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
+#include <unistd.h>
 
 #include "bag_kind.hpp"
+#include "decompress.hpp"
 #include "kestrel/error.hpp"
 
 namespace kestrel::rosbag2 {
@@ -15,8 +17,34 @@ namespace kestrel::rosbag2 {
 namespace fs = std::filesystem;
 
 namespace {
+
 /// The largest message accepted from bag-level per-message compression.
-constexpr unsigned long long kMaxMessageBytes = 1ull << 31;
+constexpr std::uint64_t kMaxMessageBytes = std::uint64_t{1} << 31;
+
+/// "file:line:column" of a YAML error, or the file when it has no position (e.g. unreadable).
+std::string Where(const std::string& file, const YAML::Exception& e) {
+  if (e.mark.is_null()) return file;
+  return file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+}
+
+/// Whether `folder` is a ROS 2 bag folder this writer may replace: a metadata.yaml that parses
+/// as rosbag2's, and nothing but it and the storage files it lists.
+bool IsReplaceableBag(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return false;
+  std::set<std::string> allowed = {"metadata.yaml"};
+  try {
+    const YAML::Node info = YAML::LoadFile((folder / "metadata.yaml").string())["rosbag2_bagfile_information"];
+    if (!info || !info.IsMap()) return false;
+    for (const auto& f : info["relative_file_paths"]) allowed.insert(fs::path(f.as<std::string>()).filename().string());
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (!e.is_regular_file() || !allowed.count(e.path().filename().string())) return false;
+  return !ec;
+}
+
 }  // namespace
 
 Bag2Reader::Bag2Reader(const std::string& path) {
@@ -33,8 +61,7 @@ Bag2Reader::Bag2Reader(const std::string& path) {
     try {
       info = YAML::LoadFile(meta)["rosbag2_bagfile_information"];
     } catch (const YAML::Exception& e) {
-      throw DataError(meta + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                      ": not a readable metadata.yaml: " + e.msg);
+      throw DataError(Where(meta, e) + ": not a readable metadata.yaml: " + e.msg);
     }
     if (!info || !info.IsMap()) throw DataError(meta + ": not a rosbag2 metadata.yaml (no rosbag2_bagfile_information)");
     try {
@@ -43,7 +70,7 @@ Bag2Reader::Bag2Reader(const std::string& path) {
         throw DataError(meta + ": storage_identifier '" + storage + "' is not one this source reads (mcap, sqlite3)");
       const std::string cformat = info["compression_format"] ? info["compression_format"].as<std::string>() : "";
       const std::string cmode = info["compression_mode"] ? info["compression_mode"].as<std::string>() : "";
-      if (!cformat.empty() || (!cmode.empty() && cmode != "NONE")) {
+      if (!cmode.empty() && cmode != "NONE") {
         if (cformat != "zstd")
           throw DataError(meta + ": compression_format '" + cformat + "' is not one this source reads (zstd)");
         if (cmode == "FILE")
@@ -55,14 +82,21 @@ Bag2Reader::Bag2Reader(const std::string& path) {
       const YAML::Node files = info["relative_file_paths"];
       if (!files || !files.IsSequence() || files.size() == 0)
         throw DataError(meta + ": relative_file_paths lists no storage file");
+      const int version = info["version"] ? info["version"].as<int>() : 0;
       for (const auto& f : files) {
-        const std::string file = (fs::path(path) / f.as<std::string>()).string();
+        const fs::path rel = f.as<std::string>();
+        if (rel.is_absolute() || rel.lexically_normal().string().rfind("..", 0) == 0)
+          throw DataError(meta + ": the storage file " + rel.string() + " it lists is outside the bag folder");
+        std::string file = (fs::path(path) / rel).string();
+        // Versions before 4 list the files with the bag folder's name in front.
+        if (version < 4 && !fs::is_regular_file(file, ec) && fs::is_regular_file(fs::path(path).parent_path() / rel, ec))
+          file = (fs::path(path).parent_path() / rel).string();
         if (!fs::is_regular_file(file, ec))
-          throw DataError(meta + ": the storage file " + f.as<std::string>() + " it lists is missing (" + file + ")");
+          throw DataError(meta + ": the storage file " + rel.string() + " it lists is missing (" + file + ")");
         files_.push_back(file);
       }
     } catch (const YAML::Exception& e) {
-      throw DataError(meta + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " + e.msg);
+      throw DataError(Where(meta, e) + ": " + e.msg);
     }
   } else if (fs::is_directory(path, ec)) {
     throw DataError(path + ": a folder without a metadata.yaml: not a ROS 2 bag folder (give the .mcap or .db3 file itself)");
@@ -102,11 +136,12 @@ std::vector<std::uint8_t> Bag2Reader::FirstMessageOf(const std::string& topic) c
     StoredMessage m;
     if (!r->Next(&m)) continue;
     if (!message_zstd_) return {m.data, m.data + m.size};
-    const unsigned long long n = ZSTD_getFrameContentSize(m.data, m.size);
-    if (n == ZSTD_CONTENTSIZE_ERROR || n == ZSTD_CONTENTSIZE_UNKNOWN || n > kMaxMessageBytes) return {};
-    std::vector<std::uint8_t> out(n);
-    const std::size_t k = ZSTD_decompress(out.data(), n, m.data, m.size);
-    if (ZSTD_isError(k) || k != n) return {};
+    std::vector<std::uint8_t> out;
+    try {
+      ZstdInflate(m.data, m.size, kMaxMessageBytes, &out);
+    } catch (const std::runtime_error&) {
+      return {};  // reading reports it, with its position
+    }
     return out;
   }
   return {};
@@ -130,12 +165,11 @@ bool Bag2Reader::Next(StoredMessage* out) {
     ++current_;
   }
   if (message_zstd_) {
-    const unsigned long long n = ZSTD_getFrameContentSize(out->data, out->size);
-    if (n == ZSTD_CONTENTSIZE_ERROR || n == ZSTD_CONTENTSIZE_UNKNOWN || n > kMaxMessageBytes)
-      throw DataError(Position() + ": the message is not a zstd frame with a known size (compression_mode MESSAGE)");
-    inflated_.resize(n);
-    const std::size_t r = ZSTD_decompress(inflated_.data(), n, out->data, out->size);
-    if (ZSTD_isError(r) || r != n) throw DataError(Position() + ": the message does not decompress (zstd)");
+    try {
+      ZstdInflate(out->data, out->size, kMaxMessageBytes, &inflated_);
+    } catch (const std::runtime_error& e) {
+      throw DataError(Position() + ": the message does not decompress (compression_mode MESSAGE, " + e.what() + ")");
+    }
     out->data = inflated_.data();
     out->size = inflated_.size();
   }
@@ -149,23 +183,26 @@ std::string Bag2Reader::Position() const {
 
 Bag2Writer::Bag2Writer(const std::string& folder, const std::string& storage, const McapWriteOptions& mcap)
     : folder_(fs::path(folder).lexically_normal().string()), storage_(storage) {
-  if (!folder_.empty() && folder_.back() == '/') folder_.pop_back();
-  tmp_ = folder_ + ".tmp";
-  std::error_code ec;
-  if (fs::exists(folder_, ec) && !fs::exists(fs::path(folder_) / "metadata.yaml", ec) && !fs::is_empty(folder_, ec))
-    throw Error(folder_ + ": exists and is not a ROS 2 bag folder (no metadata.yaml); not replacing it");
-  fs::remove_all(tmp_, ec);
-  fs::create_directories(tmp_, ec);
-  if (ec) throw Error(tmp_ + ": cannot create the bag folder: " + ec.message());
+  while (folder_.size() > 1 && folder_.back() == '/') folder_.pop_back();
   const std::string stem = fs::path(folder_).filename().string();
-  if (storage == "mcap") {
-    file_ = stem + "_0.mcap";
-    writer_ = CreateMcap((fs::path(tmp_) / file_).string(), mcap);
-  } else if (storage == "sqlite3") {
-    file_ = stem + "_0.db3";
-    writer_ = CreateSqlite((fs::path(tmp_) / file_).string());
-  } else {
-    throw Error("rosbag2 storage '" + storage + "' is not mcap or sqlite3");
+  if (stem.empty() || stem == "." || stem == "..")
+    throw Error(folder + ": not a name for a bag folder (give a folder name, e.g. out/my_bag)");
+  if (storage != "mcap" && storage != "sqlite3") throw Error("rosbag2 storage '" + storage + "' is not mcap or sqlite3");
+  std::error_code ec;
+  if (fs::exists(folder_, ec) && !IsReplaceableBag(folder_))
+    throw Error(folder_ + ": exists and is not a ROS 2 bag folder (a metadata.yaml and the files it lists); "
+                "not replacing it");
+  // Unique per process, and never an existing path: nothing else is ever removed.
+  tmp_ = folder_ + ".tmp." + std::to_string(::getpid());
+  if (fs::exists(tmp_, ec)) throw Error(tmp_ + ": exists; remove it (a writer of this process left it?)");
+  if (!fs::create_directories(tmp_, ec) || ec) throw Error(tmp_ + ": cannot create the bag folder: " + ec.message());
+  file_ = stem + (storage == "mcap" ? "_0.mcap" : "_0.db3");
+  try {
+    writer_ = storage == "mcap" ? CreateMcap((fs::path(tmp_) / file_).string(), mcap)
+                                : CreateSqlite((fs::path(tmp_) / file_).string());
+  } catch (...) {
+    fs::remove_all(tmp_, ec);
+    throw;
   }
 }
 
@@ -173,7 +210,7 @@ Bag2Writer::~Bag2Writer() {
   if (!closed_) {
     writer_.reset();
     std::error_code ec;
-    fs::remove_all(tmp_, ec);
+    fs::remove_all(tmp_, ec);  // this writer's own folder
   }
 }
 
@@ -228,10 +265,25 @@ void Bag2Writer::Close() {
     m << y.c_str() << "\n";
     if (!m) throw Error(tmp_ + "/metadata.yaml: cannot write");
   }
+  // Into place: an old bag of that name is moved aside first and removed only once the new
+  // one is there; if the move fails, the old bag is put back and the new one stays in tmp_.
   std::error_code ec;
-  fs::remove_all(folder_, ec);
+  const std::string old = folder_ + ".old." + std::to_string(::getpid());
+  const bool had_old = fs::exists(folder_, ec);
+  if (had_old) {
+    if (!IsReplaceableBag(folder_))
+      throw Error(folder_ + ": appeared while writing and is not a ROS 2 bag folder; the new bag is in " + tmp_);
+    fs::rename(folder_, old, ec);
+    if (ec) throw Error(folder_ + ": cannot move the old bag aside (" + ec.message() + "); the new bag is in " + tmp_);
+  }
   fs::rename(tmp_, folder_, ec);
-  if (ec) throw Error(folder_ + ": cannot move the finished bag into place: " + ec.message());
+  if (ec) {
+    std::error_code back;
+    if (had_old) fs::rename(old, folder_, back);
+    closed_ = true;  // keep tmp_: it holds the new bag
+    throw Error(folder_ + ": cannot move the finished bag into place (" + ec.message() + "); it is in " + tmp_);
+  }
+  if (had_old) fs::remove_all(old, ec);
   closed_ = true;
 }
 

@@ -42,8 +42,10 @@ class Bag2Reader {
   std::vector<std::uint8_t> inflated_;
 };
 
-/// Writes a bag folder: `<folder>.tmp/` while writing, renamed to `folder` (replacing it) on
-/// Close(); a writer destroyed without Close() removes the temporary folder.
+/// Writes a bag folder: `<folder>.tmp.<pid>/` while writing, renamed to `folder` on Close().
+/// An existing `folder` is replaced only if it is a ROS 2 bag folder (a metadata.yaml that
+/// parses, and only the files it lists): moved aside, removed once the new bag is in place, put
+/// back if that fails. A writer destroyed without Close() removes its temporary folder.
 class Bag2Writer {
  public:
   /// storage: "mcap" or "sqlite3".

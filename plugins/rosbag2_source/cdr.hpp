@@ -2,7 +2,8 @@
 // a 4-byte encapsulation header (0x00 0x01 = little endian, 0x00 0x00 = big
 // endian, then two option bytes), then the fields in order, each primitive
 // aligned to its size (8 at most) counted from the end of the header; a string
-// is a uint32 length that includes the terminating NUL, then its bytes; a
+// is a uint32 length that includes the terminating NUL, then its bytes (a length
+// of 0, which some writers use for "", is read as ""); a
 // fixed-size array is its elements; a bool is one byte.
 //
 // CdrReader and CdrWriter are "archives": `a(field)` reads or writes one field,
@@ -49,7 +50,10 @@ class CdrReader {
     } else if constexpr (std::is_same_v<T, std::string>) {
       std::uint32_t n = 0;
       Primitive(n);
-      if (n == 0) throw std::runtime_error("a string of length 0 at byte " + std::to_string(pos_ - 4) + " (CDR strings end with a NUL)");
+      if (n == 0) {  // not what rmw writes (it always counts the NUL), but other writers do: ""
+        v.clear();
+        return;
+      }
       Need(n, "a string");
       if (data_[pos_ + n - 1] != 0) throw std::runtime_error("a string at byte " + std::to_string(pos_) + " does not end with a NUL");
       v.assign(reinterpret_cast<const char*>(data_ + pos_), n - 1);

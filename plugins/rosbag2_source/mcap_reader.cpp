@@ -4,17 +4,17 @@
 // section after the data holds the schemas, channels, statistics and one chunk
 // index per chunk (its time range, offset and the channels it holds).
 #include <fcntl.h>
-#include <lz4frame.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
-#include <zstd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <map>
+#include <memory>
 
+#include "decompress.hpp"
 #include "kestrel/error.hpp"
 #include "mcap_format.hpp"
 #include "storage.hpp"
@@ -97,23 +97,34 @@ struct ChunkIndex {
   std::set<std::uint16_t> channels;  ///< from message_index_offsets (empty: unknown)
 };
 
-/// The largest decompressed chunk accepted: bounds the memory a damaged length can ask for.
-constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{1} << 32;
+/// The largest decompressed chunk accepted.
+constexpr std::uint64_t kMaxChunkBytes = (std::uint64_t{1} << 32) - 1;  // (zlib's crc32 takes a 32-bit length)
+
+/// A file descriptor closed with its owner (also when a constructor throws).
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
 
 class McapReader final : public StorageReader {
  public:
   explicit McapReader(std::string path) : path_(std::move(path)) {
-    fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw DataError(path_ + ": cannot open: " + std::strerror(errno));
+    file_.fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (file_.fd < 0) throw DataError(path_ + ": cannot open: " + std::strerror(errno));
     struct stat st {};
-    if (fstat(fd_, &st) != 0) throw DataError(path_ + ": cannot stat: " + std::strerror(errno));
+    if (fstat(file_.fd, &st) != 0) throw DataError(path_ + ": cannot stat: " + std::strerror(errno));
     size_ = static_cast<std::uint64_t>(st.st_size);
     std::uint8_t magic[mcap::kMagicSize];
     if (size_ < mcap::kMagicSize || !ReadAt(0, magic, sizeof magic) || std::memcmp(magic, mcap::kMagic, sizeof magic) != 0)
       throw DataError(path_ + ": not an MCAP file (no MCAP magic at byte 0)");
     data_start_ = mcap::kMagicSize;
     ReadSummary();
-    if (!have_channels_) Scan(/*collect=*/true);
+    if (!have_channels_) Scan();
     for (const auto& [id, ch] : channels_) {
       TopicMeta t;
       t.name = ch.topic;
@@ -123,12 +134,6 @@ class McapReader final : public StorageReader {
       t.count = counts_[id];
       topics_.push_back(t);
     }
-    std::sort(chunks_.begin(), chunks_.end(), [](const ChunkIndex& a, const ChunkIndex& b) {
-      return a.start_time != b.start_time ? a.start_time < b.start_time : a.offset < b.offset;
-    });
-  }
-  ~McapReader() override {
-    if (fd_ >= 0) ::close(fd_);
   }
 
   const std::vector<TopicMeta>& Topics() const override { return topics_; }
@@ -137,29 +142,21 @@ class McapReader final : public StorageReader {
     selected_.clear();
     for (const auto& [id, ch] : channels_)
       if (topics.count(ch.topic)) selected_.insert(id);
+    // The chunk index says which channels each chunk holds: chunks without a selected one are
+    // passed over unread (not decompressed).
+    skip_.clear();
+    for (const ChunkIndex& c : chunks_)
+      if (!c.channels.empty() &&
+          std::none_of(c.channels.begin(), c.channels.end(), [&](std::uint16_t id) { return selected_.count(id) > 0; }))
+        skip_.insert(c.offset);
   }
 
+  /// Messages in file order (the order the recorder wrote them, as a linear reader sees them),
+  /// chunk by chunk, with or without a summary: the summary only lets chunks be skipped.
   bool Next(StoredMessage* out) override {
-    while (true) {
-      if (in_chunk_ && NextInChunk(out)) return true;
-      in_chunk_ = false;
-      if (!chunks_.empty()) {  // the chunk index: only chunks that hold a selected channel
-        if (next_chunk_ >= chunks_.size()) return false;
-        const ChunkIndex& c = chunks_[next_chunk_++];
-        if (!c.channels.empty() &&
-            std::none_of(c.channels.begin(), c.channels.end(), [&](std::uint16_t id) { return selected_.count(id) > 0; }))
-          continue;
-        std::uint8_t op = 0;
-        std::uint64_t len = 0;
-        if (!RecordAt(c.offset, &op, &len) || op != Op::kChunk)
-          throw DataError(path_ + ": damaged MCAP: the chunk index points at byte " + std::to_string(c.offset) +
-                          ", which is not a Chunk record");
-        LoadChunk(c.offset, len);
-        continue;
-      }
-      // No chunk index: a linear scan of the data section (it enters chunks itself).
-      return NextLinear(out);
-    }
+    if (in_chunk_ && NextInChunk(out)) return true;
+    in_chunk_ = false;
+    return NextLinear(out);
   }
 
   std::string Position() const override { return position_; }
@@ -174,7 +171,7 @@ class McapReader final : public StorageReader {
     if (off > size_ || n > size_ - off) return false;  // (offsets come from the file: no overflow)
     auto* p = static_cast<std::uint8_t*>(dst);
     while (n > 0) {
-      const ssize_t r = ::pread(fd_, p, n, static_cast<off_t>(off));
+      const ssize_t r = ::pread(file_.fd, p, n, static_cast<off_t>(off));
       if (r < 0 && errno == EINTR) continue;
       if (r <= 0) return false;
       p += r;
@@ -283,24 +280,19 @@ class McapReader final : public StorageReader {
   }
 
   /// A first pass over the whole data section (a file without a usable summary): schemas,
-  /// channels and message counts. Decompresses every chunk once.
-  void Scan(bool /*collect*/) {
+  /// channels and message counts. Decompresses every chunk once. (While collecting, Message()
+  /// counts and returns no message, so one call of NextLinear walks the whole section.)
+  void Scan() {
     collecting_ = true;
     StoredMessage m;
-    while (NextLinear(&m) || in_chunk_) {
-      if (in_chunk_) {
-        while (NextInChunk(&m)) {
-        }
-        in_chunk_ = false;
-      }
-    }
+    NextLinear(&m);
     collecting_ = false;
     scan_pos_ = 0;
-    chunks_.clear();
+    in_chunk_ = false;
   }
 
-  /// The next message (or chunk: then in_chunk_ is set and false... is not returned) of a
-  /// linear scan; false at the end of the data section.
+  /// The next selected message of the data section in file order, entering chunks (the rest
+  /// of a chunk is read by NextInChunk); false at the end of the data section.
   bool NextLinear(StoredMessage* out) {
     if (scan_pos_ == 0) {
       std::uint8_t op = 0;
@@ -327,6 +319,7 @@ class McapReader final : public StorageReader {
                         std::to_string(size_) + " bytes)");
       scan_pos_ = off + 9 + len;
       if (op == Op::kChunk) {
+        if (!collecting_ && skip_.count(off)) continue;
         LoadChunk(off, len);
         if (in_chunk_ && NextInChunk(out)) return true;
         in_chunk_ = false;
@@ -399,42 +392,25 @@ class McapReader final : public StorageReader {
                       std::to_string(usize) + " uncompressed bytes (more than 4 GiB)");
     const std::uint8_t* src = c.here();
     const auto where = [&] { return path_ + ": the chunk at byte " + std::to_string(off); };
-    chunk_.resize(usize);
     if (compression.empty()) {
       if (csize != usize)
         throw DataError(where() + " is uncompressed but its sizes differ (" + std::to_string(csize) + " and " +
                         std::to_string(usize) + " bytes): damaged");
-      if (usize > 0) std::memcpy(chunk_.data(), src, usize);  // (an empty chunk: data() may be null)
-    } else if (compression == "zstd") {
-      const std::size_t r = ZSTD_decompress(chunk_.data(), usize, src, csize);
-      if (ZSTD_isError(r) || r != usize)
-        throw DataError(where() + " does not decompress (zstd: " +
-                        (ZSTD_isError(r) ? std::string(ZSTD_getErrorName(r)) : std::to_string(r) + " bytes, expected " + std::to_string(usize)) +
-                        "): truncated or damaged");
-    } else if (compression == "lz4") {
-      LZ4F_dctx* ctx = nullptr;
-      if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw DataError(where() + ": no lz4 context");
-      std::size_t in_pos = 0, out_pos = 0, r = 1;
-      while (r != 0 && in_pos < csize) {
-        std::size_t in_n = csize - in_pos, out_n = usize - out_pos;
-        r = LZ4F_decompress(ctx, chunk_.data() + out_pos, &out_n, src + in_pos, &in_n, nullptr);
-        if (LZ4F_isError(r)) {
-          const std::string e = LZ4F_getErrorName(r);
-          LZ4F_freeDecompressionContext(ctx);
-          throw DataError(where() + " does not decompress (lz4: " + e + "): truncated or damaged");
-        }
-        in_pos += in_n;
-        out_pos += out_n;
-        if (in_n == 0 && out_n == 0) break;
+      chunk_.assign(src, src + usize);
+    } else if (compression == "zstd" || compression == "lz4") {
+      try {
+        (compression == "zstd" ? ZstdInflate : Lz4Inflate)(src, csize, usize, &chunk_);
+      } catch (const std::runtime_error& e) {
+        throw DataError(where() + " does not decompress (" + e.what() + "): truncated or damaged");
       }
-      LZ4F_freeDecompressionContext(ctx);
-      if (r != 0 || out_pos != usize)
-        throw DataError(where() + " does not decompress (lz4: " + std::to_string(out_pos) + " bytes, expected " +
-                        std::to_string(usize) + "): truncated or damaged");
     } else {
       throw DataError(where() + " is compressed with '" + compression +
                       "', which this source does not read (it reads zstd, lz4 and uncompressed chunks)");
     }
+    const std::uint64_t out_pos = chunk_.size();
+    if (out_pos != usize)
+      throw DataError(where() + " decompresses to " + std::to_string(out_pos) + " bytes, not the " +
+                      std::to_string(usize) + " it claims: truncated or damaged");
     if (crc != 0 && static_cast<std::uint32_t>(crc32(0L, chunk_.data(), static_cast<uInt>(usize))) != crc)
       throw DataError(where() + ": its records fail their CRC check (damaged)");
     chunk_pos_ = 0;
@@ -472,16 +448,16 @@ class McapReader final : public StorageReader {
   }
 
   std::string path_;
-  int fd_ = -1;
+  Fd file_;
   std::uint64_t size_ = 0, data_start_ = 0, data_end_ = 0;
   std::map<std::uint16_t, std::string> schemas_;  ///< id -> name
   std::map<std::uint16_t, Channel> channels_;
   std::map<std::uint16_t, std::uint64_t> counts_;
   bool have_counts_ = false, have_channels_ = false, collecting_ = false;
-  std::vector<ChunkIndex> chunks_;
+  std::vector<ChunkIndex> chunks_;  ///< from the summary (empty without one)
+  std::set<std::uint64_t> skip_;    ///< offsets of chunks without a selected channel
   std::vector<TopicMeta> topics_;
   std::set<std::uint16_t> selected_;
-  std::size_t next_chunk_ = 0;
   std::uint64_t scan_pos_ = 0;
   std::vector<std::uint8_t> record_, chunk_;
   std::size_t chunk_pos_ = 0;

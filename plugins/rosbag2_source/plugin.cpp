@@ -33,10 +33,14 @@ sqlite3; its `relative_file_paths` in order, so split bags are read as one). A s
 recognised by its first bytes. *MCAP*: chunks compressed with zstd or lz4 (frame format), or
 not at all; where the file has a summary (schemas, channels, statistics, chunk index) it is
 used to list the topics without reading the data and to read only the chunks that hold the
-configured topics; a file without one (e.g. cut off while recording) is scanned linearly, once
-to list its topics and once to read. Chunk CRCs are checked. *SQLite* (.db3): the `topics` and
-`messages` tables, read in (timestamp, id) order by one streaming query. Memory does not grow
-with the file: one chunk, or one row, at a time. Bag-level compression: `compression_mode:
+configured topics; a file without one is scanned linearly, once to list its topics, then to
+read (and, for a stream whose frame id the engine checks at set-up, up to that topic's first
+message). A file cut off while recording has no summary, and its cut record is an error naming
+the byte. Chunk CRCs are checked. *SQLite* (.db3): the `topics` and
+`messages` tables, read in (timestamp, id) order by one streaming query (rosbag2's
+`timestamp_idx` makes that a walk of the index; without it SQLite sorts, in its own temporary
+storage). Memory does not grow with the file: one chunk (as large as it decompresses to, at most
+the size its record claims), or one row, at a time. Bag-level compression: `compression_mode:
 MESSAGE` with zstd is undone per message; `FILE` is refused (decompress the bag first).
 
 **Converting ROS1 bags.** `kestrel-ros1-to-ros2 IN.bag OUT_FOLDER [--storage mcap|sqlite3]

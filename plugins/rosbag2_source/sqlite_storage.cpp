@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <map>
+#include <memory>
 
 #include "kestrel/error.hpp"
 #include "storage.hpp"
@@ -41,15 +42,21 @@ class Statement {
   const std::string& path_;
 };
 
+/// A database handle closed with its owner (also when a constructor throws).
+using Db = std::unique_ptr<sqlite3, decltype(&sqlite3_close)>;
+
 class SqliteReader final : public StorageReader {
  public:
   explicit SqliteReader(std::string path) : path_(std::move(path)) {
-    if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-      sqlite3_close(db_);
-      db_ = nullptr;
-      throw DataError(path_ + ": cannot open the SQLite database: " + why);
-    }
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+    handle_.reset(raw);
+    if (rc != SQLITE_OK)
+      throw DataError(path_ + ": cannot open the SQLite database: " + (raw ? sqlite3_errmsg(raw) : "out of memory"));
+    db_ = raw;
+    // The file is untrusted: no schema-defined functions or views run, no writes to the schema.
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_TRUSTED_SCHEMA, 0, nullptr);
     for (const char* table : {"topics", "messages"}) {
       Statement s(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='" + std::string(table) + "'", path_);
       if (!s.Step() || sqlite3_column_int(s.get(), 0) != 1)
@@ -68,10 +75,7 @@ class SqliteReader final : public StorageReader {
       topics_.push_back(std::move(t));
     }
   }
-  ~SqliteReader() override {
-    read_.reset();
-    sqlite3_close(db_);
-  }
+  ~SqliteReader() override { read_.reset(); }  // statements before the handle
 
   const std::vector<TopicMeta>& Topics() const override { return topics_; }
 
@@ -90,7 +94,8 @@ class SqliteReader final : public StorageReader {
     sqlite3_stmt* s = read_->get();
     row_ = sqlite3_column_int64(s, 0);
     auto name = names_.find(sqlite3_column_int64(s, 1));
-    if (name == names_.end()) throw DataError(path_ + ": row " + std::to_string(row_) + " of messages has an unknown topic_id");
+    if (name == names_.end())
+      throw DataError(path_ + ": the message with id " + std::to_string(row_) + " has an unknown topic_id");
     out->topic = &name->second;
     out->log_time = sqlite3_column_int64(s, 2);
     out->data = static_cast<const std::uint8_t*>(sqlite3_column_blob(s, 3));
@@ -98,10 +103,11 @@ class SqliteReader final : public StorageReader {
     return true;
   }
 
-  std::string Position() const override { return "row " + std::to_string(row_) + " of table messages"; }
+  std::string Position() const override { return "the message with id " + std::to_string(row_); }
 
  private:
   std::string path_;
+  Db handle_{nullptr, &sqlite3_close};
   sqlite3* db_ = nullptr;
   std::vector<TopicMeta> topics_;
   std::map<std::int64_t, std::string> names_;
@@ -112,10 +118,11 @@ class SqliteReader final : public StorageReader {
 class SqliteWriter final : public StorageWriter {
  public:
   explicit SqliteWriter(std::string path) : path_(std::move(path)) {
-    if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
-      sqlite3_close(db_);
-      throw Error(path_ + ": cannot create the SQLite database");
-    }
+    sqlite3* raw = nullptr;
+    const int rc = sqlite3_open_v2(path_.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+    handle_.reset(raw);
+    if (rc != SQLITE_OK) throw Error(path_ + ": cannot create the SQLite database");
+    db_ = raw;
     Exec("PRAGMA journal_mode=OFF; PRAGMA synchronous=OFF;"
          "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);"
          "INSERT INTO schema VALUES (3, 'humble');"
@@ -130,12 +137,10 @@ class SqliteWriter final : public StorageWriter {
                            nullptr) != SQLITE_OK)
       throw Error(path_ + ": " + sqlite3_errmsg(db_));
   }
-  ~SqliteWriter() override {
-    sqlite3_finalize(insert_);
-    sqlite3_close(db_);
-  }
+  ~SqliteWriter() override { sqlite3_finalize(insert_); }  // before the handle closes
 
   void AddTopic(const std::string& name, const std::string& type, const std::string& /*definition*/) override {
+    if (ids_.count(name)) throw Error(path_ + ": topic " + name + " declared twice");
     const auto id = static_cast<std::int64_t>(ids_.size() + 1);
     sqlite3_stmt* s = nullptr;
     sqlite3_prepare_v2(db_, "INSERT INTO topics VALUES (?, ?, ?, 'cdr', '')", -1, &s, nullptr);
@@ -170,6 +175,7 @@ class SqliteWriter final : public StorageWriter {
     }
   }
   std::string path_;
+  Db handle_{nullptr, &sqlite3_close};
   sqlite3* db_ = nullptr;
   sqlite3_stmt* insert_ = nullptr;
   std::map<std::string, std::int64_t> ids_;

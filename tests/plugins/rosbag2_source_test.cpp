@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
+#include <zstd.h>
 
 #include <cmath>
 #include <cstring>
@@ -188,6 +189,161 @@ TEST(Rosbag2Storage, TheChunkIndexSkipsChunksWithoutTheSelectedTopics) {
     EXPECT_NE(std::string(e.what()).find("CRC"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("the chunk at byte"), std::string::npos) << e.what();
   }
+}
+
+std::size_t OpenFds() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+// Files that fail while they are opened (not MCAP, cut short, a damaged summary, not SQLite)
+// leave no file descriptor or database handle behind.
+TEST(Rosbag2Storage, FailedOpensLeakNothing) {
+  test::TempDir dir;
+  WriteSample(dir.File("b"), "mcap", {rosbag2::McapCompression::kZstd, 4096, true}, 200);
+  auto bytes = ReadBytes(dir.File("b/b_0.mcap"));
+  auto cut = bytes;
+  cut.resize(bytes.size() / 2);
+  WriteBytes(dir.File("cut.mcap"), cut);
+  auto summary = bytes;
+  for (std::size_t k = bytes.size() - 200; k < bytes.size() - 60; ++k) summary[k] ^= 0x5a;  // the summary's tail
+  WriteBytes(dir.File("summary.mcap"), summary);
+  test::WriteText(dir.File("text.mcap"), "\x89MCAP0\r\nnot really");
+  test::WriteText(dir.File("bad.db3"), std::string("SQLite format 3") + '\0' + std::string(100, 'x'));
+  const std::size_t before = OpenFds();
+  int errors = 0;
+  for (int i = 0; i < 50; ++i)
+    for (const char* f : {"cut.mcap", "summary.mcap", "text.mcap", "bad.db3"}) {
+      try {
+        ReadBack(dir.File(f), {"/imu"});
+      } catch (const DataError&) {
+        ++errors;
+      }
+    }
+  EXPECT_GE(errors, 150);  // (a damaged summary may still read: it is used only where it parses)
+  EXPECT_EQ(OpenFds(), before);
+}
+
+// Messages written out of log-time order, in small chunks whose time ranges overlap: the
+// reader gives file order, with the summary's chunk index as without it.
+TEST(Rosbag2Storage, OverlappingChunksReadInFileOrderWithOrWithoutTheIndex) {
+  test::TempDir dir;
+  for (bool summary : {true, false}) {
+    const std::string folder = dir.File(summary ? "with" : "without");
+    rosbag2::Bag2Writer w(folder, "mcap", {rosbag2::McapCompression::kLz4, 600, summary});
+    w.AddTopic("/a", "std_msgs/msg/Float64", "");
+    w.AddTopic("/b", "std_msgs/msg/Float64", "");
+    std::vector<Written> written;
+    for (int i = 0; i < 300; ++i) {
+      const std::int64_t t = std::int64_t{kSec} * 1000000000 + ((i * 7919) % 300) * 1000000LL;  // scrambled
+      written.push_back({i % 3 ? "/a" : "/b", t, rosbag2::ToCdr(m2::Float64{1.0 * i})});
+      w.Write(written.back().topic, t, written.back().data);
+    }
+    w.Close();
+    const auto back = ReadBack(folder, {"/a", "/b"});
+    ASSERT_EQ(back.size(), written.size());
+    for (std::size_t k = 0; k < back.size(); ++k) {
+      EXPECT_EQ(back[k].data, written[k].data) << k;
+      EXPECT_EQ(back[k].t, written[k].t) << k;
+    }
+    std::size_t b = 0;
+    for (const auto& m : ReadBack(folder, {"/b"})) EXPECT_EQ(m.data, written[3 * b++].data);
+    EXPECT_EQ(b, 100u);
+  }
+}
+
+// A bag folder whose metadata.yaml lists two files (a split recording), in the layout of
+// metadata version 3 (paths with the folder's name) and of version 5, and with rosbag2's
+// per-message zstd compression.
+TEST(Rosbag2Storage, SplitBagsOldMetadataAndPerMessageCompression) {
+  test::TempDir dir;
+  const auto one = WriteSample(dir.File("one"), "sqlite3", {}, 50);
+  const auto two = WriteSample(dir.File("two"), "mcap", {}, 30);
+  fs::create_directories(dir.File("split"));
+  fs::copy(dir.File("one/one_0.db3"), dir.File("split/split_0.db3"));
+  fs::copy(dir.File("two/two_0.mcap"), dir.File("split/split_1.mcap"));
+  const std::string meta = "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
+                           "  relative_file_paths: [split_0.db3, split_1.mcap]\n";
+  test::WriteText(dir.File("split/metadata.yaml"), meta);
+  auto all = ReadBack(dir.File("split"), {"/imu", "/f64", "/rare"});
+  ASSERT_EQ(all.size(), one.size() + two.size());
+  EXPECT_EQ(all.front().data, one.front().data);
+  EXPECT_EQ(all.back().data, two.back().data);
+  rosbag2::Bag2Reader counted(dir.File("split"));
+  for (const auto& t : counted.Topics())
+    if (t.name == "/imu") EXPECT_EQ(t.count, 80u);
+  test::WriteText(dir.File("split/metadata.yaml"),
+                  "rosbag2_bagfile_information:\n  version: 3\n  storage_identifier: sqlite3\n"
+                  "  relative_file_paths: [split/split_0.db3, split/split_1.mcap]\n");
+  EXPECT_EQ(ReadBack(dir.File("split"), {"/imu"}).size(), 80u);
+  test::WriteText(dir.File("split/metadata.yaml"),
+                  "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
+                  "  relative_file_paths: [../one/one_0.db3]\n");
+  EXPECT_THROW(ReadBack(dir.File("split"), {"/imu"}), DataError);
+
+  // compression_mode MESSAGE: every message's data is one zstd frame.
+  fs::create_directories(dir.File("zmsg"));
+  fs::copy(dir.File("one/one_0.db3"), dir.File("zmsg/zmsg_0.db3"));
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(dir.File("zmsg/zmsg_0.db3").c_str(), &db), SQLITE_OK);
+  {
+    sqlite3_stmt* sel = nullptr;
+    sqlite3_stmt* upd = nullptr;
+    sqlite3_prepare_v2(db, "SELECT id, data FROM messages", -1, &sel, nullptr);
+    sqlite3_prepare_v2(db, "UPDATE messages SET data = ? WHERE id = ?", -1, &upd, nullptr);
+    std::vector<std::pair<std::int64_t, std::vector<std::uint8_t>>> rows;
+    while (sqlite3_step(sel) == SQLITE_ROW) {
+      const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(sel, 1));
+      rows.push_back({sqlite3_column_int64(sel, 0), {p, p + sqlite3_column_bytes(sel, 1)}});
+    }
+    sqlite3_finalize(sel);
+    for (auto& [id, data] : rows) {
+      std::vector<std::uint8_t> z(ZSTD_compressBound(data.size()));
+      z.resize(ZSTD_compress(z.data(), z.size(), data.data(), data.size(), 3));
+      sqlite3_reset(upd);
+      sqlite3_bind_blob(upd, 1, z.data(), static_cast<int>(z.size()), SQLITE_TRANSIENT);
+      sqlite3_bind_int64(upd, 2, id);
+      ASSERT_EQ(sqlite3_step(upd), SQLITE_DONE);
+    }
+    sqlite3_finalize(upd);
+  }
+  sqlite3_close(db);
+  test::WriteText(dir.File("zmsg/metadata.yaml"),
+                  "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
+                  "  compression_format: zstd\n  compression_mode: MESSAGE\n  relative_file_paths: [zmsg_0.db3]\n");
+  const auto z = ReadBack(dir.File("zmsg"), {"/imu", "/f64", "/rare"});
+  ASSERT_EQ(z.size(), one.size());
+  for (std::size_t k = 0; k < z.size(); ++k) EXPECT_EQ(z[k].data, one[k].data) << k;
+}
+
+// The writer replaces only a ROS 2 bag folder, never anything else, and leaves a previous bag
+// in place until the new one is complete.
+TEST(Rosbag2Storage, TheWriterNeverRemovesWhatIsNotItsBag) {
+  test::TempDir dir;
+  fs::create_directories(dir.File("notes"));
+  test::WriteText(dir.File("notes/thesis.tex"), "precious");
+  EXPECT_THROW(WriteSample(dir.File("notes"), "mcap", {}, 5), Error);
+  EXPECT_EQ(test::ReadText(dir.File("notes/thesis.tex")), "precious");
+  // A folder with a metadata.yaml beside other files is not a bag this writer owns.
+  test::WriteText(dir.File("notes/metadata.yaml"), "rosbag2_bagfile_information: {relative_file_paths: [a.mcap]}\n");
+  EXPECT_THROW(WriteSample(dir.File("notes"), "mcap", {}, 5), Error);
+  EXPECT_EQ(test::ReadText(dir.File("notes/thesis.tex")), "precious");
+  EXPECT_THROW(rosbag2::Bag2Writer(dir.File("."), "mcap"), Error);
+  // A folder named like another writer's temporary is not touched.
+  fs::create_directories(dir.File("bag.tmp"));
+  test::WriteText(dir.File("bag.tmp/keep"), "x");
+  WriteSample(dir.File("bag"), "mcap", {}, 5);
+  EXPECT_EQ(test::ReadText(dir.File("bag.tmp/keep")), "x");
+  // A previous bag is replaced (mcap by sqlite: the old file goes with it).
+  WriteSample(dir.File("bag"), "sqlite3", {}, 7);
+  EXPECT_TRUE(fs::exists(dir.File("bag/bag_0.db3")));
+  EXPECT_FALSE(fs::exists(dir.File("bag/bag_0.mcap")));
+  EXPECT_EQ(ReadBack(dir.File("bag"), {"/imu"}).size(), 7u);
+  // A writer that is not closed leaves nothing.
+  { rosbag2::Bag2Writer w(dir.File("abandoned"), "mcap"); }
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find("abandoned"), std::string::npos) << e.path();
 }
 
 class Rosbag2SourceTest : public ::testing::Test {
