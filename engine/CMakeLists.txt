@@ -42,6 +42,7 @@ add_library(kestrel SHARED
   src/io/atomic_file.cpp
   src/io/output_lock.cpp
   src/io/output_stage.cpp
+  src/io/pipeline_run.cpp
   src/io/run_outputs.cpp
   src/io/trajectory_archive.cpp
   src/util/find_program.cpp

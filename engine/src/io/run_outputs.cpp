@@ -126,7 +126,7 @@ std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& d
   return path;
 }
 
-std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir) {
+std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir, std::string* summary_json) {
   EnsureDirectory(dir);
   const Pipeline& p = session.pipeline();
   const Graph& g = session.graph();
@@ -292,9 +292,11 @@ std::vector<std::string> WriteRunOutputs(Session& session, const std::string& di
   }
   summary["wall_time_s"] = rep.wall_seconds;
   summary["read_time_s"] = rep.read_seconds;
+  const std::string text = summary.dump(2) + "\n";
+  if (summary_json) *summary_json = text;
   if (p.outputs.Bool("summary")) {
     std::string path = (fs::path(dir) / "summary.json").string();
-    WriteFileAtomically(path, summary.dump(2) + "\n");
+    WriteFileAtomically(path, text);
     written.push_back(path);
   }
   return written;

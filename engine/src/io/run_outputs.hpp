@@ -18,7 +18,9 @@ std::string WriteResolvedPipeline(const Pipeline& pipeline, const std::string& d
                                   const std::string& name = "pipeline.resolved.yaml");
 
 /// Writes every result file (the trajectories: puts the archive's files in
-/// place); returns their paths.
-std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir);
+/// place); returns their paths. `summary_json`, when given, receives the
+/// summary's JSON text (what summary.json holds, also when outputs.summary is false).
+std::vector<std::string> WriteRunOutputs(Session& session, const std::string& dir,
+                                         std::string* summary_json = nullptr);
 
 }  // namespace kestrel

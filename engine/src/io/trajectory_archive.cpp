@@ -91,6 +91,7 @@ void TrajectoryRecorder::Add(RecordedState s) {
   ++count_;
   last_ = s;
   last_.pose_cov.resize(0, 0);
+  if (options_.keep_states) kept_.push_back(s);
   pending_.push_back(std::move(s));
   if (!options_.has_truth) {  // nothing to wait for: the row goes out now
     static const TruthTrack kNoTruth;
@@ -169,7 +170,8 @@ TrajectoryRecorder& TrajectoryArchive::Final(int body, const std::string& name, 
   auto& r = final_[body];
   if (!r) r = std::make_unique<TrajectoryRecorder>(
               TrajectoryRecorder::Options{name, tum_, csv_, sigma_columns, false, has_truth,
-                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone},
+                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone,
+                                          keep_states_},
               dir_);
   return *r;
 }
@@ -178,7 +180,8 @@ TrajectoryRecorder& TrajectoryArchive::Realtime(int body, const std::string& nam
   auto& r = realtime_[body];
   if (!r) r = std::make_unique<TrajectoryRecorder>(
               TrajectoryRecorder::Options{name + ".realtime", tum_, csv_, covariance, covariance, has_truth,
-                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone},
+                                          alignment_.count(body) ? alignment_[body] : Alignment::kNone,
+                                          keep_states_},
               dir_);
   return *r;
 }

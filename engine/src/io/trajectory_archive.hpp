@@ -48,6 +48,7 @@ class TrajectoryRecorder {
     bool nees_column = false;
     bool has_truth = false;      ///< false: rows are written at once, no metrics
     Alignment alignment = Alignment::kNone;  ///< of the estimate to the truth, for the metrics
+    bool keep_states = false;    ///< also keep every state in memory (states(): the Python module)
   };
   /// `dir` empty: rows kept in memory until Commit.
   TrajectoryRecorder(Options options, const std::string& dir);
@@ -71,6 +72,9 @@ class TrajectoryRecorder {
   Time first_stamp() const { return first_stamp_; }
   const RecordedState& last() const { return last_; }
   const MetricsAccumulator& metrics() const { return metrics_; }
+  /// Every state added, in time order, as estimated (full precision; the files
+  /// hold 9 significant digits); empty unless Options::keep_states.
+  const std::vector<RecordedState>& states() const { return kept_; }
   double nees_sum() const { return nees_sum_; }
   long nees_samples() const { return nees_n_; }
   int nees_dimension() const { return nees_dim_; }
@@ -94,6 +98,7 @@ class TrajectoryRecorder {
   long count_ = 0;
   Time first_stamp_ = 0;
   RecordedState last_;
+  std::vector<RecordedState> kept_;
   MetricsAccumulator metrics_;
   double nees_sum_ = 0;
   long nees_n_ = 0;
@@ -114,6 +119,8 @@ class TrajectoryArchive {
   /// Rows go to pending files in `dir` from now on (before the first Add).
   void StreamTo(const std::string& dir) { dir_ = dir; }
   const std::string& stream_dir() const { return dir_; }
+  /// Every recorder also keeps its states in memory (before the first Add).
+  void KeepStates(bool keep) { keep_states_ = keep; }
 
   /// The body's recorder, made at the first call with these options.
   TrajectoryRecorder& Final(int body, const std::string& name, bool sigma_columns, bool has_truth);
@@ -133,6 +140,7 @@ class TrajectoryArchive {
  private:
   std::string dir_;
   bool tum_ = true, csv_ = true;
+  bool keep_states_ = false;
   std::map<int, std::unique_ptr<TrajectoryRecorder>> final_, realtime_;
   std::map<int, Alignment> alignment_;
 };
