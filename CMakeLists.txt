@@ -16,7 +16,8 @@ option(KESTREL_FUZZ "Build the fuzz targets as libFuzzer binaries (clang; script
 include(GNUInstallDirs)
 # Build tree mirrors the install tree: bin/kestrel, lib/libkestrel.so,
 # lib/kestrel/plugins/*.so. The engine finds its bundled plugins relative to
-# its own executable, so the same rule works in both.
+# its own library (libkestrel.so), so the same rule works in both, and in any
+# program that loads the engine (the Python module, python/).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
 set(KESTREL_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/kestrel/plugins)

@@ -48,10 +48,11 @@ add_library(kestrel SHARED
   src/util/find_program.cpp
 )
 add_library(kestrel::kestrel ALIAS kestrel)
-# The bundled plugins are found at <exe>/../<libdir>/kestrel/plugins, in the
-# build tree and in the install tree alike.
-set_source_files_properties(src/plugins/plugin_registry.cpp PROPERTIES
-  COMPILE_DEFINITIONS KESTREL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+# The bundled plugins are found at <libdir>/kestrel/plugins beside libkestrel.so,
+# and the programs at <prefix>/<bindir>, in the build tree and in the install
+# tree alike (whatever program loaded the engine: the command, Python).
+set_source_files_properties(src/util/find_program.cpp PROPERTIES
+  COMPILE_DEFINITIONS "KESTREL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";KESTREL_BINDIR=\"${CMAKE_INSTALL_BINDIR}\"")
 target_include_directories(kestrel
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -39,8 +39,8 @@ using nlohmann::json;
 namespace {
 
 std::string FiguresScript() {
-  const fs::path exe = ExecutablePath();
-  for (const fs::path& p : {exe.parent_path().parent_path() / "share" / "kestrel" / "kestrel_figures.py",
+  const fs::path bin = EngineProgramDir();
+  for (const fs::path& p : {bin.parent_path() / "share" / "kestrel" / "kestrel_figures.py",
                             fs::path(KESTREL_SOURCE_DIR) / "scripts" / "kestrel_figures.py"})
     if (!p.empty() && fs::exists(p)) return p.string();
   return "";
@@ -50,7 +50,7 @@ json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv)
   json p;
   p["engine_version"] = KESTREL_VERSION;
   p["git_revision"] = KESTREL_GIT_REVISION;
-  p["kestrel"] = ExecutablePath();
+  p["kestrel"] = KestrelCommand();
   p["experiment"] = fs::absolute(e.file).string();
   if (!e.scenario_file.empty()) p["scenario"] = {{"file", e.scenario_file}, {"set", e.scenario_sets}};
   else if (!e.simulator.empty()) p["scenario"] = {{"program", e.simulator}, {"args", e.simulator_args}};
@@ -169,7 +169,7 @@ int RunExperiment(const ExperimentOptions& o) {
   if (e.dataset_dir.empty()) {
     // A scenario file goes through `kestrel simulate` (the file names its
     // simulator); a bare program gets --seed N -o DIR and its arguments.
-    const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : ExecutablePath();
+    const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : KestrelCommand();
     std::set<std::string> tags;
     for (const auto& v : e.variants) {
       if (!tags.insert(v.data_tag).second) continue;
@@ -204,7 +204,7 @@ int RunExperiment(const ExperimentOptions& o) {
   int ran = 0;
   std::vector<Job> runs;
   int skipped = 0;
-  const std::string kestrel = ExecutablePath();
+  const std::string kestrel = KestrelCommand();
   for (const auto& v : e.variants)
     for (long seed : e.seeds) {
       const std::string dir = out + "/runs/" + v.name + "/seed_" + std::to_string(seed);

@@ -236,7 +236,7 @@ std::vector<std::string> CheckSlurmSetup(const std::string& out) {
   }
   if (out.rfind("/tmp/", 0) == 0)
     notes.push_back(out + " is under /tmp, which is usually local to each node");
-  notes.push_back("the tasks run " + ExecutablePath() + " and write into " + out +
+  notes.push_back("the tasks run " + KestrelCommand() + " and write into " + out +
                   ": both must be at these paths on every node (a shared filesystem)");
   return notes;
 }
@@ -287,7 +287,7 @@ int RunJobsOnSlurm(std::vector<Job> jobs, const SlurmSettings& settings, const s
   if (progress) progress(p);
   if (todo.empty()) return 0;
 
-  const std::string kestrel = ExecutablePath();
+  const std::string kestrel = KestrelCommand();
   EnsureDirectory(out + "/slurm");
   struct Task {
     std::size_t job;

@@ -20,8 +20,10 @@ const char* PluginRoleName(PluginRole role) {
 }
 
 std::string PluginRegistry::BundledPluginDir() {
-  fs::path exe = boost::dll::program_location().string();
-  return (exe.parent_path().parent_path() / KESTREL_LIBDIR / "kestrel" / "plugins").lexically_normal().string();
+  // Beside the engine library (<prefix>/<libdir>/libkestrel.so), whichever
+  // program loaded it: the kestrel command, a test, the Python module.
+  const fs::path lib = boost::dll::this_line_location().string();
+  return (lib.parent_path() / "kestrel" / "plugins").lexically_normal().string();
 }
 
 std::vector<std::string> PluginRegistry::SearchPath(const std::vector<std::string>& pipeline_paths) {

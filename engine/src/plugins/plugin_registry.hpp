@@ -1,6 +1,6 @@
 // Finds, loads and checks plugins. Search order: the pipeline's
 // plugin_paths, then $KESTREL_PLUGIN_PATH (colon-separated), then the bundled
-// plugin folder next to the engine (<prefix>/lib/kestrel/plugins). Every
+// plugin folder next to the engine library (<prefix>/lib/kestrel/plugins). Every
 // shared library (*.so) in those folders must be a Kestrel plugin.
 //
 // Loaded libraries stay loaded for the life of the process (never unloaded):
@@ -45,7 +45,8 @@ class PluginRegistry {
   std::vector<const LoadedPlugin*> All() const;
   const std::vector<std::string>& searched() const { return searched_; }
 
-  /// The folder of the bundled plugins, derived from the running executable.
+  /// The folder of the bundled plugins, beside the engine library:
+  /// <libdir>/kestrel/plugins (build tree and install tree alike).
   static std::string BundledPluginDir();
   /// plugin_paths, then KESTREL_PLUGIN_PATH, then BundledPluginDir().
   static std::vector<std::string> SearchPath(const std::vector<std::string>& pipeline_paths);

@@ -20,8 +20,29 @@ bool Executable(const fs::path& p) {
 
 std::string ExecutablePath() { return boost::dll::program_location().string(); }
 
+std::string EngineLibraryPath() { return boost::dll::this_line_location().string(); }
+
+std::string EngineProgramDir() {
+  const fs::path exe = ExecutablePath();
+  if (exe.filename() == "kestrel") return exe.parent_path().string();
+  fs::path prefix = fs::path(EngineLibraryPath()).parent_path();
+  for (const auto& part : fs::path(KESTREL_LIBDIR))
+    if (!part.empty() && part != ".") prefix = prefix.parent_path();
+  return (prefix / KESTREL_BINDIR).lexically_normal().string();
+}
+
+std::string KestrelCommand() {
+  const fs::path exe = ExecutablePath();
+  if (exe.filename() == "kestrel") return exe.string();
+  const fs::path command = fs::path(EngineProgramDir()) / "kestrel";
+  if (!Executable(command))
+    throw Error("the kestrel command is not beside the engine library " + EngineLibraryPath() + " (expected " +
+                command.string() + ")");
+  return command.string();
+}
+
 std::vector<std::string> ProgramSearchPath() {
-  std::vector<std::string> dirs = {fs::path(ExecutablePath()).parent_path().string()};
+  std::vector<std::string> dirs = {EngineProgramDir()};
   if (const char* path = std::getenv("PATH")) {
     const std::string p = path;
     std::size_t start = 0;

@@ -1,5 +1,7 @@
 // Finding the programs Kestrel starts (scenario simulators, the kestrel
-// command itself): one rule for `kestrel simulate` and `kestrel experiment`.
+// command itself): one rule for `kestrel simulate` and `kestrel experiment`,
+// whether the engine runs in the command or in another program (the Python
+// module: the running executable is then python3, not kestrel).
 #pragma once
 
 #include <string>
@@ -10,9 +12,22 @@ namespace kestrel {
 /// The running executable (absolute).
 std::string ExecutablePath();
 
-/// Folders searched for a program given by name, in order: the folder of the
-/// running executable (so the build tree and an install tree find their own
-/// programs first), then every entry of $PATH.
+/// The engine library in use (libkestrel.so), absolute.
+std::string EngineLibraryPath();
+
+/// The folder of this engine's programs: the running executable's folder when
+/// it is the kestrel command, else <prefix>/bin of the engine library
+/// (<prefix>/lib/libkestrel.so), which is the same folder in the build tree
+/// (build/bin, build/lib) and in an install tree.
+std::string EngineProgramDir();
+
+/// The kestrel command of this engine (EngineProgramDir()/kestrel; the
+/// running executable when it is that command). Throws kestrel::Error when absent.
+std::string KestrelCommand();
+
+/// Folders searched for a program given by name, in order: EngineProgramDir()
+/// (so the build tree and an install tree find their own programs first),
+/// then every entry of $PATH.
 std::vector<std::string> ProgramSearchPath();
 
 /// A program given by a path (it contains '/') must exist and be executable;
