@@ -83,7 +83,11 @@ int main(int argc, char** argv) {
     if (*sim_cmd) return kestrel::cli::Simulate(sim);
     if (*run_cmd) return kestrel::cli::Run(run);
     if (*val_cmd) return kestrel::cli::Validate(check);
-    if (*exp_cmd) return kestrel::RunExperiment(exp);
+    if (*exp_cmd) {
+      const kestrel::ExperimentResult r = kestrel::RunExperiment(exp);
+      kestrel::PrintExperimentReport(r, std::cout, std::cerr);
+      return r.exit_code();
+    }
     if (*task_cmd) return kestrel::SlurmTaskMain(task_file, task_index);
     if (*schema_cmd) return kestrel::cli::WriteSchema(schema_pipeline, schema_output);
     if (*plug_cmd && !markdown_dir.empty()) return kestrel::cli::WritePluginMarkdown(markdown_dir);

@@ -85,7 +85,8 @@ json SweepsJson(const ExperimentConfig& e) {
 
 }  // namespace
 
-int RunExperiment(const ExperimentOptions& o) {
+ExperimentResult RunExperiment(const ExperimentOptions& o) {
+  ExperimentResult result;
   ExperimentConfig e = LoadExperiment(o.file);
   if (o.seeds > 0) {
     if (!e.dataset_dir.empty())
@@ -161,7 +162,7 @@ int RunExperiment(const ExperimentOptions& o) {
   // 1. Data: one simulated set per seed, and per distinct set of variant
   // scenario keys (skipped when complete).
   std::vector<Job> sims;
-  std::vector<std::string> failures;
+  std::vector<std::string>& failures = result.failures;
   auto data_dir = [&](const ExperimentVariant& v, long seed) {
     if (!e.dataset_dir.empty()) return e.dataset_dir;
     return out + "/data/" + (v.data_tag.empty() ? "" : v.data_tag + "/") + "seed_" + std::to_string(seed);
@@ -283,7 +284,8 @@ int RunExperiment(const ExperimentOptions& o) {
       metrics.push_back(m);
     }
   }
-  WriteFileAtomically(out + "/metrics.csv", RunMetricsCsv(metrics, e.frame));
+  result.csv["metrics"] = RunMetricsCsv(metrics, e.frame);
+  WriteFileAtomically(out + "/metrics.csv", result.csv["metrics"]);
   EnsureDirectory(out + "/tables");
   std::string rms_md;
   for (const char* which : {"rms", "max"}) {
@@ -292,6 +294,7 @@ int RunExperiment(const ExperimentOptions& o) {
     TableSet t = MakeTables(metrics, names, which, e.frame, title);
     WriteFileAtomically(out + "/tables/" + which + ".md", t.markdown);
     WriteFileAtomically(out + "/tables/" + which + ".csv", t.csv);
+    result.csv[which] = t.csv;
     WriteFileAtomically(out + "/tables/" + which + ".tex", t.latex);
     if (which == std::string("rms")) rms_md = t.markdown;
     if (!e.baselines.empty()) {  // one table per baseline, one after the other (the CSV: one header)
@@ -305,6 +308,7 @@ int RunExperiment(const ExperimentOptions& o) {
       const std::string stem = out + "/tables/paired_" + which;
       WriteFileAtomically(stem + ".md", all.markdown);
       WriteFileAtomically(stem + ".csv", all.csv);
+      result.csv[std::string("paired_") + which] = all.csv;
       WriteFileAtomically(stem + ".tex", all.latex);
     }
   }
@@ -325,14 +329,24 @@ int RunExperiment(const ExperimentOptions& o) {
     }
   }
 
-  std::cout << rms_md << "\n";
-  std::cout << "tables in " << out << "/tables (md, csv, tex"
-            << (e.baselines.empty() ? "" : "; paired comparisons in paired_{rms,max}") << "); per-run metrics in "
-            << out << "/metrics.csv\n";
-  if (!figures_note.empty()) std::cout << figures_note << "\n";
-  if (!timing_note.empty()) std::cout << timing_note << "\n";
-  for (const auto& f : failures) std::cerr << "failed: " << f << "\n";
-  return failures.empty() ? 0 : 3;
+  result.output_dir = out;
+  result.variants = names;
+  result.seeds = e.seeds;
+  result.paired = !e.baselines.empty();
+  result.rms_markdown = rms_md;
+  result.figures_note = figures_note;
+  result.timing_note = timing_note;
+  return result;
+}
+
+void PrintExperimentReport(const ExperimentResult& r, std::ostream& out, std::ostream& err) {
+  out << r.rms_markdown << "\n";
+  out << "tables in " << r.output_dir << "/tables (md, csv, tex"
+      << (r.paired ? "; paired comparisons in paired_{rms,max}" : "") << "); per-run metrics in "
+      << r.output_dir << "/metrics.csv\n";
+  if (!r.figures_note.empty()) out << r.figures_note << "\n";
+  if (!r.timing_note.empty()) out << r.timing_note << "\n";
+  for (const auto& f : r.failures) err << "failed: " << f << "\n";
 }
 
 }  // namespace kestrel

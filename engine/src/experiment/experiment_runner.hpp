@@ -19,7 +19,10 @@
 //   figures/                         scripts/kestrel_figures.py (matplotlib), when enabled
 #pragma once
 
+#include <iosfwd>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace kestrel {
 
@@ -36,8 +39,29 @@ struct ExperimentOptions {
   int runs_per_task = 0;     ///< --runs-per-task: overrides slurm.runs_per_task
 };
 
-/// Returns the process exit code: 0 when every run succeeded, 3 when some failed.
-/// With the Slurm backend the runs go through sbatch (experiment/slurm_backend.hpp).
-int RunExperiment(const ExperimentOptions& options);
+/// What an experiment produced (everything is also in its output folder).
+struct ExperimentResult {
+  std::string output_dir;                    ///< absolute
+  std::vector<std::string> variants;         ///< in the file's order
+  std::vector<long> seeds;
+  /// The CSV text of every table written under OUT/: "metrics" (metrics.csv),
+  /// "rms", "max" (tables/*.csv) and, with compare.baseline, "paired_rms", "paired_max".
+  std::map<std::string, std::string> csv;
+  bool paired = false;                       ///< compare.baseline: the paired tables were written
+  std::string rms_markdown;                  ///< tables/rms.md
+  std::string figures_note, timing_note;     ///< "" when none
+  std::vector<std::string> failures;         ///< one line per failed simulation or run
+  /// The process exit code: 0 when every run succeeded, 3 when some failed.
+  int exit_code() const { return failures.empty() ? 0 : 3; }
+};
+
+/// Runs the experiment. With the Slurm backend the runs go through sbatch
+/// (experiment/slurm_backend.hpp). Failed runs are results (failures);
+/// configuration problems throw kestrel::Error.
+ExperimentResult RunExperiment(const ExperimentOptions& options);
+
+/// What `kestrel experiment` prints at the end: the RMS table, where the
+/// tables went, the figures and timing notes (to `out`), the failures (to `err`).
+void PrintExperimentReport(const ExperimentResult& result, std::ostream& out, std::ostream& err);
 
 }  // namespace kestrel
