@@ -59,3 +59,7 @@ if(KESTREL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# The Python module (import kestrel, docs/python.md): after the tests, whose
+# enable_testing() its tests need; skipped with a message without pybind11.
+add_subdirectory(python)

@@ -14,6 +14,7 @@ packages=(
   python3 python3-yaml python3-jsonschema
   python3-matplotlib python3-numpy   # scripts/kestrel_figures.py (tests/sdk/figures_smoke.sh)
   python3-scipy           # tests/experiment: the Wilcoxon test against scipy.stats.wilcoxon
+  pybind11-dev python3-dev   # the Python module (python/, docs/python.md)
   slurm-wlm munge         # the Slurm backend's test on a single-node cluster (tests/slurm)
   # optional rosbag data source (plugins/rosbag_source): librosbag_storage and ROS1 message headers
   librosbag-storage-dev libroscpp-core-dev libconsole-bridge-dev

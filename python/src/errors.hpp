@@ -1,0 +1,13 @@
+// The engine's exceptions as Python exceptions (kestrel/errors.py): Error,
+// ConfigError (with its diagnostics), DataError, PluginError; the messages
+// are the engine's, the ones `kestrel` prints.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace kestrel::python {
+
+/// Registers the translator of kestrel::Error and its subclasses.
+void RegisterErrorTranslation();
+
+}  // namespace kestrel::python
