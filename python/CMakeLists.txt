@@ -78,10 +78,14 @@ if(KESTREL_BUILD_TESTS)
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/python)
     set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${KESTREL_PYTHON_TEST_ENV}" TIMEOUT 600)
   endforeach()
-  # The notebook-style example, end to end (the paper experiment, two seeds).
+  # The notebook-style example, end to end (the paper experiment, two seeds,
+  # all eight variants: about 2.5 min on 2 cores), from an empty folder (no resume).
+  set(KESTREL_PYTHON_EXAMPLE_OUT ${CMAKE_CURRENT_BINARY_DIR}/paper_experiment)
+  add_test(NAME python_example_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${KESTREL_PYTHON_EXAMPLE_OUT})
+  set_tests_properties(python_example_clean PROPERTIES FIXTURES_SETUP python_example)
   add_test(NAME python_example_paper_experiment
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_experiment.py
-            --output ${CMAKE_CURRENT_BINARY_DIR}/paper_experiment)
+            --output ${KESTREL_PYTHON_EXAMPLE_OUT} --jobs 2)
   set_tests_properties(python_example_paper_experiment PROPERTIES ENVIRONMENT "${KESTREL_PYTHON_TEST_ENV}"
-    TIMEOUT 900 RUN_SERIAL TRUE)
+    TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED python_example)
 endif()
