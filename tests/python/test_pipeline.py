@@ -173,6 +173,25 @@ class PipelineTest(unittest.TestCase):
         # (a tick or two); released, it ticks every millisecond or so.
         self.assertGreater(ticks, 20, (ticks, wall))
 
+    def test_runs_in_parallel_threads_equal_the_run_alone(self):
+        p = kestrel.load_pipeline(FIGURE8, overrides())
+        results = {}
+
+        def work(i):
+            results[i] = p.run(os.path.join(self.tmp.name, f"parallel_{i}"), quiet=True)
+
+        threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        for i in range(2):
+            a, b = results[i]["uav"].trajectory, self.result["uav"].trajectory
+            np.testing.assert_array_equal(a.t_ns, b.t_ns)
+            np.testing.assert_array_equal(a.as_array(), b.as_array())
+            # The covariance differs from run to run in the last bits (sequential runs too).
+            np.testing.assert_allclose(a.sigma, b.sigma, rtol=1e-9)
+
     def test_run_messages_go_to_the_kestrel_logger(self):
         with self.assertLogs("kestrel", level="INFO") as logs:
             kestrel.load_pipeline(FIGURE8, overrides()).run(os.path.join(self.tmp.name, "logged"))
