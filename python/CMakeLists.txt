@@ -78,6 +78,11 @@ if(KESTREL_BUILD_TESTS)
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/python)
     set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "${KESTREL_PYTHON_TEST_ENV}" TIMEOUT 600)
   endforeach()
+  # The installed module, from a fresh prefix (engine, plugins and command found there).
+  add_test(NAME python_installed
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/python/installed_module.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/installed ${Python3_EXECUTABLE} $<TARGET_FILE:kestrel_figure8_sim>)
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
   # The notebook-style example, end to end (the paper experiment, two seeds,
   # all eight variants: about 2.5 min on 2 cores), from an empty folder (no resume).
   set(KESTREL_PYTHON_EXAMPLE_OUT ${CMAKE_CURRENT_BINARY_DIR}/paper_experiment)
