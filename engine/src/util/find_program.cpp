@@ -20,7 +20,11 @@ bool Executable(const fs::path& p) {
 
 std::string ExecutablePath() { return boost::dll::program_location().string(); }
 
-std::string EngineLibraryPath() { return boost::dll::this_line_location().string(); }
+// Normalised: the loader may report the library as reached through a
+// relative RPATH (<prefix>/lib/python3/dist-packages/kestrel/../../../libkestrel.so.0).
+std::string EngineLibraryPath() {
+  return fs::path(boost::dll::this_line_location().string()).lexically_normal().string();
+}
 
 std::string EngineProgramDir() {
   const fs::path exe = ExecutablePath();

@@ -12,7 +12,7 @@ namespace kestrel {
 /// The running executable (absolute).
 std::string ExecutablePath();
 
-/// The engine library in use (libkestrel.so), absolute.
+/// The engine library in use (libkestrel.so), absolute and normalised.
 std::string EngineLibraryPath();
 
 /// The folder of this engine's programs: the running executable's folder when
