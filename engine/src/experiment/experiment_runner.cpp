@@ -39,8 +39,8 @@ using nlohmann::json;
 namespace {
 
 std::string FiguresScript() {
-  const fs::path exe = ExecutablePath();
-  for (const fs::path& p : {exe.parent_path().parent_path() / "share" / "kestrel" / "kestrel_figures.py",
+  const fs::path bin = EngineProgramDir();
+  for (const fs::path& p : {bin.parent_path() / "share" / "kestrel" / "kestrel_figures.py",
                             fs::path(KESTREL_SOURCE_DIR) / "scripts" / "kestrel_figures.py"})
     if (!p.empty() && fs::exists(p)) return p.string();
   return "";
@@ -50,7 +50,7 @@ json Provenance(const ExperimentConfig& e, const std::vector<std::string>& argv)
   json p;
   p["engine_version"] = KESTREL_VERSION;
   p["git_revision"] = KESTREL_GIT_REVISION;
-  p["kestrel"] = ExecutablePath();
+  p["kestrel"] = KestrelCommand();
   p["experiment"] = fs::absolute(e.file).string();
   if (!e.scenario_file.empty()) p["scenario"] = {{"file", e.scenario_file}, {"set", e.scenario_sets}};
   else if (!e.simulator.empty()) p["scenario"] = {{"program", e.simulator}, {"args", e.simulator_args}};
@@ -85,7 +85,8 @@ json SweepsJson(const ExperimentConfig& e) {
 
 }  // namespace
 
-int RunExperiment(const ExperimentOptions& o) {
+ExperimentResult RunExperiment(const ExperimentOptions& o) {
+  ExperimentResult result;
   ExperimentConfig e = LoadExperiment(o.file);
   if (o.seeds > 0) {
     if (!e.dataset_dir.empty())
@@ -161,7 +162,7 @@ int RunExperiment(const ExperimentOptions& o) {
   // 1. Data: one simulated set per seed, and per distinct set of variant
   // scenario keys (skipped when complete).
   std::vector<Job> sims;
-  std::vector<std::string> failures;
+  std::vector<std::string>& failures = result.failures;
   auto data_dir = [&](const ExperimentVariant& v, long seed) {
     if (!e.dataset_dir.empty()) return e.dataset_dir;
     return out + "/data/" + (v.data_tag.empty() ? "" : v.data_tag + "/") + "seed_" + std::to_string(seed);
@@ -169,7 +170,7 @@ int RunExperiment(const ExperimentOptions& o) {
   if (e.dataset_dir.empty()) {
     // A scenario file goes through `kestrel simulate` (the file names its
     // simulator); a bare program gets --seed N -o DIR and its arguments.
-    const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : ExecutablePath();
+    const std::string program = e.scenario_file.empty() ? FindProgram(e.simulator) : KestrelCommand();
     std::set<std::string> tags;
     for (const auto& v : e.variants) {
       if (!tags.insert(v.data_tag).second) continue;
@@ -204,7 +205,7 @@ int RunExperiment(const ExperimentOptions& o) {
   int ran = 0;
   std::vector<Job> runs;
   int skipped = 0;
-  const std::string kestrel = ExecutablePath();
+  const std::string kestrel = KestrelCommand();
   for (const auto& v : e.variants)
     for (long seed : e.seeds) {
       const std::string dir = out + "/runs/" + v.name + "/seed_" + std::to_string(seed);
@@ -283,7 +284,8 @@ int RunExperiment(const ExperimentOptions& o) {
       metrics.push_back(m);
     }
   }
-  WriteFileAtomically(out + "/metrics.csv", RunMetricsCsv(metrics, e.frame));
+  result.csv["metrics"] = RunMetricsCsv(metrics, e.frame);
+  WriteFileAtomically(out + "/metrics.csv", result.csv["metrics"]);
   EnsureDirectory(out + "/tables");
   std::string rms_md;
   for (const char* which : {"rms", "max"}) {
@@ -292,6 +294,7 @@ int RunExperiment(const ExperimentOptions& o) {
     TableSet t = MakeTables(metrics, names, which, e.frame, title);
     WriteFileAtomically(out + "/tables/" + which + ".md", t.markdown);
     WriteFileAtomically(out + "/tables/" + which + ".csv", t.csv);
+    result.csv[which] = t.csv;
     WriteFileAtomically(out + "/tables/" + which + ".tex", t.latex);
     if (which == std::string("rms")) rms_md = t.markdown;
     if (!e.baselines.empty()) {  // one table per baseline, one after the other (the CSV: one header)
@@ -305,6 +308,7 @@ int RunExperiment(const ExperimentOptions& o) {
       const std::string stem = out + "/tables/paired_" + which;
       WriteFileAtomically(stem + ".md", all.markdown);
       WriteFileAtomically(stem + ".csv", all.csv);
+      result.csv[std::string("paired_") + which] = all.csv;
       WriteFileAtomically(stem + ".tex", all.latex);
     }
   }
@@ -325,14 +329,24 @@ int RunExperiment(const ExperimentOptions& o) {
     }
   }
 
-  std::cout << rms_md << "\n";
-  std::cout << "tables in " << out << "/tables (md, csv, tex"
-            << (e.baselines.empty() ? "" : "; paired comparisons in paired_{rms,max}") << "); per-run metrics in "
-            << out << "/metrics.csv\n";
-  if (!figures_note.empty()) std::cout << figures_note << "\n";
-  if (!timing_note.empty()) std::cout << timing_note << "\n";
-  for (const auto& f : failures) std::cerr << "failed: " << f << "\n";
-  return failures.empty() ? 0 : 3;
+  result.output_dir = out;
+  result.variants = names;
+  result.seeds = e.seeds;
+  result.paired = !e.baselines.empty();
+  result.rms_markdown = rms_md;
+  result.figures_note = figures_note;
+  result.timing_note = timing_note;
+  return result;
+}
+
+void PrintExperimentReport(const ExperimentResult& r, std::ostream& out, std::ostream& err) {
+  out << r.rms_markdown << "\n";
+  out << "tables in " << r.output_dir << "/tables (md, csv, tex"
+      << (r.paired ? "; paired comparisons in paired_{rms,max}" : "") << "); per-run metrics in "
+      << r.output_dir << "/metrics.csv\n";
+  if (!r.figures_note.empty()) out << r.figures_note << "\n";
+  if (!r.timing_note.empty()) out << r.timing_note << "\n";
+  for (const auto& f : r.failures) err << "failed: " << f << "\n";
 }
 
 }  // namespace kestrel
