@@ -11,8 +11,8 @@
 # they depend on; default all: give the matching ctest -R).
 #
 # CI runs a subset (scripts/test.sh, docs/reliability.md section 6): the fuzz
-# corpora replays (pipeline loader with extends and overrides, CSV, bag,
-# experiment file), the figures smoke test (simulator, runs, figure script)
+# corpora replays (pipeline loader with extends and overrides, CSV, ROS1 bag,
+# MCAP, experiment file), the figures smoke test (simulator, runs, figure script)
 # and the schema check of the shipped configs.
 #
 # Every target of the project (engine, CLI, simulators, bundled plugins, test
