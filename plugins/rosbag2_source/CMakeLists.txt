@@ -9,7 +9,7 @@ pkg_check_modules(KESTREL_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(KESTREL_LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(ZLIB REQUIRED)
 
-add_library(kestrel_rosbag2_io STATIC decompress.cpp mcap_reader.cpp mcap_writer.cpp sqlite_storage.cpp bag2.cpp ros2_messages.cpp)
+add_library(kestrel_rosbag2_io STATIC decompress.cpp mcap_reader.cpp mcap_writer.cpp sqlite_storage.cpp bag2.cpp ros2_messages.cpp ros2_definition.cpp)
 set_target_properties(kestrel_rosbag2_io PROPERTIES POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(kestrel_rosbag2_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

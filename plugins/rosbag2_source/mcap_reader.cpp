@@ -129,7 +129,10 @@ class McapReader final : public StorageReader {
       TopicMeta t;
       t.name = ch.topic;
       auto s = schemas_.find(ch.schema_id);
-      t.type = s == schemas_.end() ? "" : s->second;
+      if (s != schemas_.end()) {
+        t.type = s->second.name;
+        t.definition = s->second.definition;
+      }
       t.serialization_format = ch.encoding;
       t.count = counts_[id];
       topics_.push_back(t);
@@ -165,6 +168,10 @@ class McapReader final : public StorageReader {
   struct Channel {
     std::uint16_t schema_id = 0;
     std::string topic, encoding;
+  };
+  struct Schema {
+    std::string name;        ///< the type, "sensor_msgs/msg/Imu"
+    std::string definition;  ///< ros2msg text ("" for another encoding)
   };
 
   bool ReadAt(std::uint64_t off, void* dst, std::size_t n) const {
@@ -204,7 +211,12 @@ class McapReader final : public StorageReader {
 
   void ParseSchema(Cursor c) {
     const auto id = c.Get<std::uint16_t>();
-    schemas_[id] = c.String();
+    Schema sc;
+    sc.name = c.String();
+    const std::string encoding = c.String();
+    Cursor data = c.Sub();
+    if (encoding == "ros2msg") sc.definition.assign(reinterpret_cast<const char*>(data.here()), data.left());
+    schemas_[id] = std::move(sc);
   }
   void ParseChannel(Cursor c) {
     Channel ch;
@@ -450,7 +462,7 @@ class McapReader final : public StorageReader {
   std::string path_;
   Fd file_;
   std::uint64_t size_ = 0, data_start_ = 0, data_end_ = 0;
-  std::map<std::uint16_t, std::string> schemas_;  ///< id -> name
+  std::map<std::uint16_t, Schema> schemas_;
   std::map<std::uint16_t, Channel> channels_;
   std::map<std::uint16_t, std::uint64_t> counts_;
   bool have_counts_ = false, have_channels_ = false, collecting_ = false;

@@ -50,7 +50,12 @@ gives the same trajectory from either bag (tested on robot_localization's test1.
 
 **Messages.** Messages must be CDR (`serialization_format: cdr`, the ROS 2 default), little or
 big endian. ROS 2 type names (`sensor_msgs/msg/Imu`) map to the table below; trailing bytes
-after the fields this source reads are ignored (a newer distribution's added fields).
+after the fields this source reads are ignored (a newer distribution's added fields). Where the
+bag stores the definition (MCAP's `ros2msg` schemas), it is compared with the one this source
+decodes, reduced to the primitive fields in order (comments, constants, defaults and spelling of
+type names do not matter): a type of a standard name with another layout is an error naming the
+first field that differs, never numbers read from the wrong bytes; fields appended at the end
+are allowed. Humble's SQLite bags store no definitions: there the name is trusted.
 
 )" + kestrel::ros_common::ConversionTableMarkdown(kestrel::ros_common::Infos(kestrel::rosbag2::Conversions()), true) +
                   R"(

@@ -4,6 +4,7 @@
 
 #include "bag2.hpp"
 #include "kestrel/error.hpp"
+#include "ros2_definition.hpp"
 #include "ros2_messages.hpp"
 #include "ros_streams.hpp"
 
@@ -14,6 +15,7 @@ struct Rosbag2Source::Impl {
   std::unique_ptr<Bag2Reader> bag;
   std::unique_ptr<ros_common::StreamMerger> merger;
   std::map<std::string, std::string> formats;  ///< topic -> serialization format
+  std::map<std::string, std::pair<std::string, std::string>> definitions;  ///< topic -> (type, stored definition)
 
   bool ReadOne() {
     StoredMessage m;
@@ -49,6 +51,7 @@ Rosbag2Source::Rosbag2Source(const SourceSetup& setup) : impl_(std::make_unique<
     in_bag[t.name].types.insert({t.type, ""});
     in_bag[t.name].count += t.count;
     I.formats[t.name] = t.serialization_format;
+    if (!t.definition.empty()) I.definitions[t.name] = {t.type, t.definition};
   }
   ros_common::StreamSetup how;
   how.ros2 = true;
@@ -70,6 +73,10 @@ Rosbag2Source::Rosbag2Source(const SourceSetup& setup) : impl_(std::make_unique<
       sink.Add(tp->where(), tp->key_path(),
                "topic '" + name + "' in " + I.path + " is serialised as '" + I.formats[name] +
                    "'; this source decodes cdr (the ROS 2 default)");
+    auto def = I.definitions.find(name);
+    if (def != I.definitions.end())
+      if (const std::string why = CompareDefinitions(def->second.second, def->second.first); !why.empty())
+        sink.Add(tp->where(), tp->key_path(), "topic '" + name + "' in " + I.path + " is " + def->second.first + ", but " + why);
   }
   sink.ThrowIfAny();
   std::set<std::string> selected;

@@ -17,6 +17,7 @@ struct TopicMeta {
   std::string type;                  ///< "sensor_msgs/msg/Imu"
   std::string serialization_format;  ///< "cdr"
   std::uint64_t count = 0;           ///< messages
+  std::string definition;            ///< the stored message definition (MCAP ros2msg schema), "" when none
 };
 
 /// One stored message; the pointers stay valid until the next call of Next().

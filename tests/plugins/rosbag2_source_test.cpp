@@ -18,6 +18,7 @@
 #include "bag2.hpp"
 #include "open_source.hpp"
 #include "plugins/plugin_registry.hpp"
+#include "ros2_definition.hpp"
 #include "ros2_messages.hpp"
 #include "test_support.hpp"
 
@@ -559,6 +560,32 @@ TEST_F(Rosbag2SourceTest, ErrorsNameTheFileTheTopicAndWhatToDo) {
     w.Close();
   }
   expect("file: bad\ntopics: {/imu: {type: imu}}\n", {"topic '/imu' message 1", "cannot decode", "byte", "ends at byte 40"});
+  // A stored definition with another layout under a standard name (here Quaternion.w as
+  // float32) is refused, naming the field; one that only appends fields is read.
+  for (const bool appended : {false, true}) {
+    std::string def = m2::Definition("sensor_msgs/msg/Imu");
+    if (appended) {
+      def.insert(def.find("float64[9] linear_acceleration_covariance\n") +
+                     std::string("float64[9] linear_acceleration_covariance\n").size(),
+                 "# a later distribution's extra field\nfloat64 temperature\n");
+    } else {
+      const auto q = def.find("MSG: geometry_msgs/msg/Quaternion");
+      def.replace(def.find("float64 w 1", q), std::string("float64 w 1").size(), "float32 w 1");
+    }
+    rosbag2::Bag2Writer w(dir_.File(appended ? "longer" : "layout"), "mcap");
+    w.AddTopic("/imu", "sensor_msgs/msg/Imu", def);
+    m2::Imu imu;
+    imu.header = Hdr(kSec, 1, "i");
+    w.Write("/imu", std::int64_t{kSec} * 1000000000, rosbag2::ToCdr(imu));
+    w.Close();
+  }
+  expect("file: layout\ntopics: {/imu: {type: imu}}\n",
+         {"sensor_msgs/msg/Imu, but its stored definition has 'float32 orientation.w'", "a different message layout"});
+  EXPECT_EQ(ErrorOf("file: longer\ntopics: {/imu: {type: imu}}\n"), "");
+  EXPECT_EQ(rosbag2::FlatFields(m2::Definition("sensor_msgs/msg/Range"), "sensor_msgs/msg/Range"),
+            (std::vector<std::string>{"int32 header.stamp.sec", "uint32 header.stamp.nanosec", "string header.frame_id",
+                                      "uint8 radiation_type", "float32 field_of_view", "float32 min_range",
+                                      "float32 max_range", "float32 range"}));
   // A topic that is not CDR (set in the database by hand).
   WriteAllTypes(dir_.File("json"), "sqlite3");
   sqlite3* db = nullptr;
