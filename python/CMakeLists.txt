@@ -82,9 +82,9 @@ if(KESTREL_BUILD_TESTS)
   add_test(NAME python_installed
     COMMAND ${PROJECT_SOURCE_DIR}/tests/python/installed_module.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/installed ${Python3_EXECUTABLE} $<TARGET_FILE:kestrel_figure8_sim>)
-  set_tests_properties(python_installed PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(python_installed PROPERTIES TIMEOUT 300 RESOURCE_LOCK cmake_install)
   # The notebook-style example, end to end (the paper experiment, two seeds,
-  # all eight variants: about 2.5 min on 2 cores), from an empty folder (no resume).
+  # all eight variants: 2.5 to 3.5 min on 2 cores), from an empty folder (no resume).
   set(KESTREL_PYTHON_EXAMPLE_OUT ${CMAKE_CURRENT_BINARY_DIR}/paper_experiment)
   add_test(NAME python_example_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${KESTREL_PYTHON_EXAMPLE_OUT})
   set_tests_properties(python_example_clean PROPERTIES FIXTURES_SETUP python_example)
@@ -92,5 +92,5 @@ if(KESTREL_BUILD_TESTS)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_experiment.py
             --output ${KESTREL_PYTHON_EXAMPLE_OUT} --jobs 2)
   set_tests_properties(python_example_paper_experiment PROPERTIES ENVIRONMENT "${KESTREL_PYTHON_TEST_ENV}"
-    TIMEOUT 900 RUN_SERIAL TRUE FIXTURES_REQUIRED python_example)
+    TIMEOUT 900 FIXTURES_REQUIRED python_example)
 endif()

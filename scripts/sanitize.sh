@@ -35,7 +35,9 @@ fi
 san_flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined ${KESTREL_ASAN_EXTRA_FLAGS:-}"
 link_flags="-fsanitize=address,undefined"
 
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="$build_type" \
+# The Python module is left out: its tests run the uninstrumented /usr/bin/python3,
+# which cannot load an ASan-built extension first.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="$build_type" -DKESTREL_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="$san_flags" \
   -DCMAKE_EXE_LINKER_FLAGS="$link_flags" \
   -DCMAKE_SHARED_LINKER_FLAGS="$link_flags" \

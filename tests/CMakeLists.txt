@@ -191,7 +191,7 @@ kestrel_test(e2e_tests
 add_test(NAME sdk_out_of_tree_examples
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree_examples.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/sdk_work)
-set_tests_properties(sdk_out_of_tree_examples PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+set_tests_properties(sdk_out_of_tree_examples PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE RESOURCE_LOCK cmake_install)
 
 add_test(NAME schema_validates_shipped_configs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/check_schema.sh $<TARGET_FILE:kestrel_cli> ${PROJECT_SOURCE_DIR}

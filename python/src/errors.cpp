@@ -5,6 +5,15 @@
 namespace py = pybind11;
 
 namespace kestrel::python {
+
+py::str Text(const std::string& s) {
+  // Engine messages quote file contents and paths, which need not be UTF-8: never a
+  // UnicodeDecodeError in place of the engine's error.
+  PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace");
+  if (!o) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(o);
+}
+
 namespace {
 
 // The classes live in the pure-Python part (kestrel/errors.py), so that they
@@ -12,7 +21,8 @@ namespace {
 void Raise(const char* type, const std::string& message, py::object diagnostics = py::none()) {
   py::object errors = py::module_::import("kestrel.errors");
   py::object cls = errors.attr(type);
-  py::object exc = diagnostics.is_none() ? cls(message) : cls(message, diagnostics);
+  py::object text = Text(message);
+  py::object exc = diagnostics.is_none() ? cls(text) : cls(text, diagnostics);
   PyErr_SetObject(cls.ptr(), exc.ptr());
 }
 
@@ -20,7 +30,7 @@ py::list Diagnostics(const ConfigError& e) {
   py::object make = py::module_::import("kestrel.errors").attr("Diagnostic");
   py::list out;
   for (const Diagnostic& d : e.diagnostics())
-    out.append(make(d.where.file, d.where.line, d.where.column, d.key_path, d.message));
+    out.append(make(Text(d.where.file), d.where.line, d.where.column, Text(d.key_path), Text(d.message)));
   return out;
 }
 

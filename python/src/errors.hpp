@@ -5,7 +5,12 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 namespace kestrel::python {
+
+/// A Python str of engine text, undecodable bytes as \xNN escapes (messages quote files).
+pybind11::str Text(const std::string& s);
 
 /// Registers the translator of kestrel::Error and its subclasses.
 void RegisterErrorTranslation();

@@ -1,5 +1,7 @@
 #include "pipeline_binding.hpp"
 
+#include "errors.hpp"
+
 #include <pybind11/stl.h>
 
 #include <map>
@@ -29,9 +31,15 @@ RunLog PythonLog(bool quiet) {
   log.progress = !quiet;
   log.write = [](RunLog::Level level, const std::string& message) {
     py::gil_scoped_acquire gil;
-    py::object logger = py::module_::import("logging").attr("getLogger")("kestrel");
-    const char* method = level == RunLog::kError ? "error" : level == RunLog::kWarning ? "warning" : "info";
-    logger.attr(method)(message);
+    try {
+      py::object logger = py::module_::import("logging").attr("getLogger")("kestrel");
+      const char* method = level == RunLog::kError ? "error" : level == RunLog::kWarning ? "warning" : "info";
+      logger.attr(method)(Text(message));
+    } catch (py::error_already_set& e) {
+      // A handler or filter that raises must not abort the run half-way (its outputs are
+      // committed or abandoned by the engine, not by a log line): reported as unraisable.
+      e.discard_as_unraisable("kestrel: a logging handler raised while a run was writing a message");
+    }
   };
   return log;
 }

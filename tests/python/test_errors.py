@@ -114,6 +114,18 @@ class ErrorsTest(unittest.TestCase):
             self.assertEqual(cli.returncode, 1)
             self.assertTrue(cli.stderr.endswith(f"error: {c.exception}\n"), cli.stderr)
 
+    def test_undecodable_bytes_in_a_message_stay_a_data_error(self):
+        data = self.copy_data()
+        path = os.path.join(data, "position.csv")
+        with open(path, "rb") as f:
+            lines = f.readlines()
+        lines[5] = b"\xff\xfe,1,2,3\n"
+        with open(path, "wb") as f:
+            f.writelines(lines)
+        with self.assertRaises(kestrel.DataError) as c:
+            kestrel.load_pipeline(FIGURE8, {"data.dir": data}).run(os.path.join(self.tmp.name, "out"), quiet=True)
+        self.assertIn(path + ":6: ", str(c.exception))
+
     def test_unknown_plugin_is_a_config_error(self):
         with self.assertRaises(kestrel.ConfigError) as c:
             kestrel.load_pipeline(FIGURE8, {"data.dir": figure8_data(), "factors.position.plugin": "no_such_plugin"})

@@ -139,5 +139,37 @@ class ExperimentTest(unittest.TestCase):
             kestrel.run_experiment(bad, seeds=0)
 
 
+class ExperimentBesideOtherThreadsTest(unittest.TestCase):
+    """An experiment waits for its own runs only: another thread's subprocesses keep their
+    exit statuses while it runs (it used to reap them with waitpid(-1), and they reported 0)."""
+
+    def test_other_threads_subprocesses_keep_their_exit_status(self):
+        if not UAV_UGV_SIM:
+            self.skipTest("KESTREL_UAV_UGV_SIM_BIN not set (run through ctest)")
+        import subprocess
+        import threading
+        with tempfile.TemporaryDirectory(prefix="kestrel_py_threads_") as tmp:
+            file = os.path.join(tmp, "small.yaml")
+            with open(file, "w") as f:
+                f.write(experiment().replace("seeds: [1, 2]", "seeds: [1]"))
+            codes = []
+            done = threading.Event()
+
+            def other():
+                while not done.is_set():
+                    codes.append(subprocess.run(["sh", "-c", "sleep 0.02; exit 7"]).returncode)
+
+            t = threading.Thread(target=other)
+            t.start()
+            try:
+                result = kestrel.run_experiment(file, output_dir=os.path.join(tmp, "out"), jobs=2, quiet=True)
+            finally:
+                done.set()
+                t.join()
+            self.assertTrue(result.ok)
+            self.assertGreater(len(codes), 10)
+            self.assertEqual(set(codes), {7})
+
+
 if __name__ == "__main__":
     unittest.main()

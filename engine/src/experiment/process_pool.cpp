@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <map>
+#include <thread>
 
 #include "kestrel/error.hpp"
 
@@ -57,6 +58,9 @@ pid_t Start(const Job& job) {
 
 }  // namespace
 
+/// How often running children are checked for having ended.
+constexpr int kPollMs = 10;
+
 int RunJobs(std::vector<Job> jobs, int parallel, const std::function<void(const PoolProgress&)>& progress) {
   PoolProgress p;
   p.total = static_cast<int>(jobs.size());
@@ -71,14 +75,24 @@ int RunJobs(std::vector<Job> jobs, int parallel, const std::function<void(const 
       p.running = static_cast<int>(running.size());
       if (progress) progress(p);
     }
+    // Only this pool's own children are waited for (never waitpid(-1): in a process with
+    // other threads, e.g. the Python module's, that would reap their subprocesses and make
+    // them report success). Polled: a finished run is seen within kPollMs.
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw Error(std::string("waiting for runs failed: ") + std::strerror(errno));
+    pid_t pid = 0;
+    for (const auto& [child, info] : running) {
+      const pid_t r = waitpid(child, &status, WNOHANG);
+      if (r < 0 && errno != EINTR) throw Error(std::string("waiting for runs failed: ") + std::strerror(errno));
+      if (r == child) {
+        pid = child;
+        break;
+      }
+    }
+    if (pid == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(kPollMs));
+      continue;
     }
     auto it = running.find(pid);
-    if (it == running.end()) continue;
     const Job& job = jobs[it->second.first];
     JobResult result;
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.second).count();

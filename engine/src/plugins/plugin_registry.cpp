@@ -1,5 +1,6 @@
 #include "plugins/plugin_registry.hpp"
 
+#include <mutex>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <algorithm>
 #include <cstdlib>
@@ -84,8 +85,13 @@ const LoadedPlugin& PluginRegistry::Load(const std::string& file) {
   // and std::function targets made by plugin code may outlive this registry
   // (an exception thrown by a plugin unwinds past it, for one). The list is
   // deliberately never destroyed.
+  // Registries in several threads (the Python module's runs) share the list: locked.
   static auto* resident = new std::vector<std::unique_ptr<boost::dll::shared_library>>();
-  resident->push_back(std::move(lib));
+  static std::mutex resident_mutex;
+  {
+    std::lock_guard<std::mutex> lock(resident_mutex);
+    resident->push_back(std::move(lib));
+  }
   plugins_.push_back(std::move(loaded));
   return *plugins_.back();
 }

@@ -20,10 +20,15 @@ bool Executable(const fs::path& p) {
 
 std::string ExecutablePath() { return boost::dll::program_location().string(); }
 
-// Normalised: the loader may report the library as reached through a
-// relative RPATH (<prefix>/lib/python3/dist-packages/kestrel/../../../libkestrel.so.0).
+// Resolved on disk: the loader may report the library as reached through a
+// relative RPATH (<prefix>/lib/python3/dist-packages/kestrel/../../../libkestrel.so.0),
+// and a ".." after a symlinked folder (a package linked into a virtualenv) is
+// not the text's parent.
 std::string EngineLibraryPath() {
-  return fs::path(boost::dll::this_line_location().string()).lexically_normal().string();
+  std::error_code ec;
+  const fs::path reported = boost::dll::this_line_location().string();
+  const fs::path real = fs::weakly_canonical(reported, ec);
+  return (ec ? reported.lexically_normal() : real).string();
 }
 
 std::string EngineProgramDir() {
