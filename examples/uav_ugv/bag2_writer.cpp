@@ -7,6 +7,7 @@
 #include "bag2.hpp"
 #include "kestrel/error.hpp"
 #include "ros2_messages.hpp"
+#include "ros_message_fill.hpp"
 
 namespace kestrel::sim {
 
@@ -20,23 +21,6 @@ m2::Header MakeHeader(const SimStream& s, std::size_t i) {
   h.stamp.nanosec = static_cast<std::uint32_t>(s.stamps[i] % kNanosPerSecond);
   h.frame_id = s.frame_id;
   return h;
-}
-
-template <class Xyz>
-void SetXyz(const Eigen::VectorXd& v, int at, Xyz* m) {
-  m->x = v[at];
-  m->y = v[at + 1];
-  m->z = v[at + 2];
-}
-
-void SetPose(const Eigen::VectorXd& v, m2::Pose* m) {
-  SetXyz(v, 0, &m->position);
-  m->orientation = {v[3], v[4], v[5], v[6]};
-}
-
-template <std::size_t N>
-void SetDiagonal3(double var, int stride, std::array<double, N>* c) {
-  for (int k = 0; k < 3; ++k) (*c)[static_cast<std::size_t>(k * stride + k)] = var;
 }
 
 const char* TypeOf(StreamKind kind) {
@@ -120,24 +104,9 @@ std::vector<std::uint8_t> Serialise(const SimStream& s, std::size_t i) {
 void WriteBag2(const SimData& data, const std::string& folder, const std::string& storage,
                const std::string& compression) {
   constexpr Time kMax = static_cast<Time>(std::numeric_limits<std::int32_t>::max()) * kNanosPerSecond;
-  std::vector<std::tuple<Time, std::size_t, std::size_t>> order;  // stamp, stream, sample
-  for (std::size_t k = 0; k < data.streams.size(); ++k) {
-    const SimStream& s = data.streams[k];
-    if (!s.in_bag) continue;
-    CheckStream(s, folder);
-    const std::string who = folder + ": stream '" + s.name + "' (" + KindName(s.kind) + ", topic '" + s.topic + "')";
-    if (s.kind == StreamKind::kBias) throw Error(who + ": bias streams have no ROS message; set in_bag = false");
-    if (s.topic.empty()) throw Error(who + ": no topic name");
-    if (!s.stamps.empty() && (s.stamps.front() <= 0 || s.stamps.back() > kMax))
-      throw Error(who + ": stamps must be in (0, 2^31) s for ROS 2 time; got " + FormatSeconds(s.stamps.front()) +
-                  " .. " + FormatSeconds(s.stamps.back()) + " s");
-    for (std::size_t i = 0; i < s.stamps.size(); ++i) order.emplace_back(s.stamps[i], k, i);
-  }
-  std::sort(order.begin(), order.end());
+  const auto order = BagOrder(data, folder, kMax, "(0, 2^31) s for ROS 2 time");
   rosbag2::McapWriteOptions o;
-  o.compression = compression == "lz4"    ? rosbag2::McapCompression::kLz4
-                  : compression == "none" ? rosbag2::McapCompression::kNone
-                                          : rosbag2::McapCompression::kZstd;
+  o.compression = rosbag2::ParseMcapCompression(compression);
   rosbag2::Bag2Writer bag(folder, storage, o);
   for (const SimStream& s : data.streams)
     if (s.in_bag) bag.AddTopic(s.topic, TypeOf(s.kind), m2::Definition(TypeOf(s.kind)));

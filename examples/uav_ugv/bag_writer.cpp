@@ -15,6 +15,8 @@
 #include <sensor_msgs/Range.h>
 #include <std_msgs/Bool.h>
 
+#include "ros_message_fill.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <limits>
@@ -34,29 +36,6 @@ std_msgs::Header MakeHeader(const SimStream& s, std::size_t i) {
   h.stamp = RosTime(s.stamps[i]);
   h.frame_id = s.frame_id;
   return h;
-}
-
-// Row-major 3x3 (sensor_msgs) or the leading 3x3 block of a 6x6 (geometry_msgs), diagonal `var`.
-template <std::size_t N>
-void SetDiagonal3(double var, int stride, boost::array<double, N>* c) {
-  for (int k = 0; k < 3; ++k) (*c)[static_cast<std::size_t>(k * stride + k)] = var;
-}
-
-// v[at], v[at + 1], v[at + 2] into a message's x, y, z (Point, Vector3).
-template <typename Xyz>
-void SetXyz(const Eigen::VectorXd& v, int at, Xyz* m) {
-  m->x = v[at];
-  m->y = v[at + 1];
-  m->z = v[at + 2];
-}
-
-// Position v[0..2] and quaternion v[3..6] (x y z w) into a geometry_msgs/Pose.
-void SetPose(const Eigen::VectorXd& v, geometry_msgs::Pose* m) {
-  SetXyz(v, 0, &m->position);
-  m->orientation.x = v[3];
-  m->orientation.y = v[4];
-  m->orientation.z = v[5];
-  m->orientation.w = v[6];
 }
 
 // Writes sample i of stream s (already checked) to the bag.
@@ -135,33 +114,14 @@ void RemoveTemporary(const std::string& tmp) {
   if (std::filesystem::is_regular_file(tmp, ec)) std::filesystem::remove(tmp, ec);
 }
 
-// What cannot go into a bag, beyond CheckStream.
-void CheckForBag(const SimStream& s, const std::string& path) {
-  const std::string who = path + ": stream '" + s.name + "' (" + KindName(s.kind) + ", topic '" + s.topic + "')";
-  if (s.kind == StreamKind::kBias) throw Error(who + ": bias streams have no ROS message; set in_bag = false");
-  if (s.topic.empty()) throw Error(who + ": no topic name");
-  constexpr Time kMax = static_cast<Time>(std::numeric_limits<std::uint32_t>::max()) * kNanosPerSecond;
-  if (!s.stamps.empty() && (s.stamps.front() <= 0 || s.stamps.back() > kMax))
-    throw Error(who + ": stamps must be in (0, 2^32) s for ROS time; got " + FormatSeconds(s.stamps.front()) +
-                " .. " + FormatSeconds(s.stamps.back()) + " s");
-}
-
 }  // namespace
 
 bool BagSupported() { return true; }
 
 void WriteBag(const SimData& data, const std::string& path) {
   namespace fs = std::filesystem;
-  // Every sample to write, in stamp order (equal stamps in stream order).
-  std::vector<std::tuple<Time, std::size_t, std::size_t>> order;  // stamp, stream, sample
-  for (std::size_t k = 0; k < data.streams.size(); ++k) {
-    const SimStream& s = data.streams[k];
-    if (!s.in_bag) continue;
-    CheckStream(s, path);
-    CheckForBag(s, path);
-    for (std::size_t i = 0; i < s.stamps.size(); ++i) order.emplace_back(s.stamps[i], k, i);
-  }
-  std::sort(order.begin(), order.end());
+  constexpr Time kMax = static_cast<Time>(std::numeric_limits<std::uint32_t>::max()) * kNanosPerSecond;
+  const auto order = BagOrder(data, path, kMax, "(0, 2^32) s for ROS time");
 
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;

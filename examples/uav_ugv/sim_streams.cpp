@@ -1,5 +1,6 @@
 #include "sim_streams.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -58,6 +59,25 @@ void CheckStream(const SimStream& s, const std::string& file) {
     if (s.kind == StreamKind::kFlag && v[0] != 0.0 && v[0] != 1.0)
       throw Error(at + "flag value is " + std::to_string(v[0]) + ", expected 0 or 1");
   }
+}
+
+std::vector<std::tuple<Time, std::size_t, std::size_t>> BagOrder(const SimData& data, const std::string& file,
+                                                                 Time max_stamp, const char* range) {
+  std::vector<std::tuple<Time, std::size_t, std::size_t>> order;
+  for (std::size_t k = 0; k < data.streams.size(); ++k) {
+    const SimStream& s = data.streams[k];
+    if (!s.in_bag) continue;
+    CheckStream(s, file);
+    const std::string who = file + ": stream '" + s.name + "' (" + KindName(s.kind) + ", topic '" + s.topic + "')";
+    if (s.kind == StreamKind::kBias) throw Error(who + ": bias streams have no ROS message; set in_bag = false");
+    if (s.topic.empty()) throw Error(who + ": no topic name");
+    if (!s.stamps.empty() && (s.stamps.front() <= 0 || s.stamps.back() > max_stamp))
+      throw Error(who + ": stamps must be in " + range + "; got " + FormatSeconds(s.stamps.front()) + " .. " +
+                  FormatSeconds(s.stamps.back()) + " s");
+    for (std::size_t i = 0; i < s.stamps.size(); ++i) order.emplace_back(s.stamps[i], k, i);
+  }
+  std::sort(order.begin(), order.end());
+  return order;
 }
 
 }  // namespace kestrel::sim

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -86,5 +87,11 @@ struct SimData {
 /// Throws kestrel::Error starting with `file` (the file being written) and naming
 /// the stream and the sample index.
 void CheckStream(const SimStream& s, const std::string& file);
+
+/// The samples a bag writer writes, as (stamp, stream, sample), in stamp order (equal stamps
+/// in stream order): every stream with in_bag, checked first (CheckStream; a topic; no kBias,
+/// which has no ROS message; stamps in (0, max_stamp], `range` saying which for the message).
+std::vector<std::tuple<Time, std::size_t, std::size_t>> BagOrder(const SimData& data, const std::string& file,
+                                                                 Time max_stamp, const char* range);
 
 }  // namespace kestrel::sim

@@ -233,6 +233,13 @@ class McapWriter final : public StorageWriter {
 
 }  // namespace
 
+McapCompression ParseMcapCompression(const std::string& name) {
+  if (name == "zstd") return McapCompression::kZstd;
+  if (name == "lz4") return McapCompression::kLz4;
+  if (name == "none") return McapCompression::kNone;
+  throw Error("MCAP compression '" + name + "' is not zstd, lz4 or none");
+}
+
 std::unique_ptr<StorageWriter> CreateMcap(const std::string& path, const McapWriteOptions& options) {
   return std::make_unique<McapWriter>(path, options);
 }

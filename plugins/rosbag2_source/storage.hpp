@@ -50,6 +50,10 @@ std::unique_ptr<StorageReader> OpenSqlite(const std::string& path);
 
 enum class McapCompression { kNone, kZstd, kLz4 };
 
+/// "zstd", "lz4" or "none" (what the simulator's and the converter's options take); throws
+/// kestrel::Error for anything else.
+McapCompression ParseMcapCompression(const std::string& name);
+
 struct McapWriteOptions {
   McapCompression compression = McapCompression::kZstd;
   std::size_t chunk_size = 1 << 20;  ///< uncompressed bytes per chunk (0: no chunks)

@@ -119,9 +119,7 @@ int Run(const std::string& in, const std::string& out, const std::string& storag
     throw DataError(in + ": not a readable ROS bag: " + e.what());
   }
   rosbag2::McapWriteOptions o;
-  o.compression = compression == "lz4"    ? rosbag2::McapCompression::kLz4
-                  : compression == "none" ? rosbag2::McapCompression::kNone
-                                          : rosbag2::McapCompression::kZstd;
+  o.compression = rosbag2::ParseMcapCompression(compression);
   rosbag2::Bag2Writer writer(out, storage, o);
   std::map<std::string, const Type*> topics;  // converted topic -> type
   std::map<std::string, std::string> skipped;  // topic -> why

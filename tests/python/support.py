@@ -1,10 +1,12 @@
 """Shared helpers of the Python module's tests: paths from the environment
 (python/CMakeLists.txt sets them), simulated data, the run files parsed."""
 
+import contextlib
 import csv
 import math
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -50,3 +52,17 @@ def same_number(text, v):
 def read_rows(path, delimiter=" "):
     with open(path, newline="") as f:
         return [r for r in csv.reader(f, delimiter=delimiter) if r]
+
+
+@contextlib.contextmanager
+def without_pandas():
+    """`import pandas` raises ImportError inside, whether or not pandas is installed."""
+    saved = sys.modules.get("pandas")
+    sys.modules["pandas"] = None
+    try:
+        yield
+    finally:
+        if saved is None:
+            del sys.modules["pandas"]
+        else:
+            sys.modules["pandas"] = saved

@@ -5,12 +5,11 @@ records equal to the CSV files, the paired tables, failures, resume, pandas."""
 import csv
 import math
 import os
-import sys
 import tempfile
 import unittest
 
 import kestrel
-from support import SOURCE_DIR, UAV_UGV_SIM
+from support import SOURCE_DIR, UAV_UGV_SIM, without_pandas
 
 
 def experiment(extra=""):
@@ -99,18 +98,11 @@ class ExperimentTest(unittest.TestCase):
             self.result.table("no_such_table")
 
     def test_to_pandas_without_pandas_says_what_to_use(self):
-        saved = sys.modules.get("pandas")
-        sys.modules["pandas"] = None
-        try:
+        with without_pandas():
             with self.assertRaises(ImportError) as c:
                 self.result.to_pandas("rms")
-            self.assertIn("needs pandas", str(c.exception))
-            self.assertIn(".records", str(c.exception))
-        finally:
-            if saved is None:
-                del sys.modules["pandas"]
-            else:
-                sys.modules["pandas"] = saved
+        self.assertIn("needs pandas", str(c.exception))
+        self.assertIn(".records", str(c.exception))
 
     def test_failed_runs_are_reported_and_check_raises(self):
         broken = os.path.join(self.tmp.name, "broken.yaml")

@@ -5,7 +5,6 @@ trajectory and its covariances, the GIL released during a run, plugins found."""
 
 import json
 import os
-import sys
 import tempfile
 import threading
 import time
@@ -14,7 +13,7 @@ import unittest
 import numpy as np
 
 import kestrel
-from support import FIGURE8, SOURCE_DIR, figure8_data, format_seconds, read_rows, same_number
+from support import FIGURE8, SOURCE_DIR, figure8_data, format_seconds, read_rows, same_number, without_pandas
 
 
 def overrides(**extra):
@@ -209,18 +208,11 @@ class PipelineTest(unittest.TestCase):
         self.assertTrue(os.access(kestrel.kestrel_command(), os.X_OK))
 
     def test_to_pandas_without_pandas_says_what_to_use(self):
-        saved = sys.modules.get("pandas")
-        sys.modules["pandas"] = None  # import pandas raises ImportError, whether or not it is installed
-        try:
+        with without_pandas():
             with self.assertRaises(ImportError) as c:
                 self.result["uav"].trajectory.to_pandas()
-            self.assertIn("needs pandas", str(c.exception))
-            self.assertIn(".records", str(c.exception))
-        finally:
-            if saved is None:
-                del sys.modules["pandas"]
-            else:
-                sys.modules["pandas"] = saved
+        self.assertIn("needs pandas", str(c.exception))
+        self.assertIn(".records", str(c.exception))
 
 
 if __name__ == "__main__":
