@@ -34,6 +34,7 @@ add_library(kestrel SHARED
   src/estimation/session_initial_values.cpp
   src/estimation/solution_health.cpp
   src/estimation/solve_report.cpp
+  src/estimation/envelope_cholesky.cpp
   src/estimation/window_solver.cpp
   src/estimation/state_prior.cpp
   src/evaluation/flag_agreement.cpp

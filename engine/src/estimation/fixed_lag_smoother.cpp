@@ -150,6 +150,7 @@ bool FixedLagSmoother::Gate(Graph& graph) {
 
 std::vector<LinearTerm> FixedLagSmoother::Terms(Graph& graph, const std::vector<const Active*>& entries) const {
   std::vector<LinearTerm> terms;
+  terms.reserve(entries.size());
   for (const Active* a : entries) {
     LinearTerm t;
     if (a->factor >= 0) {

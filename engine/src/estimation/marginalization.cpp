@@ -36,6 +36,11 @@ bool Linearize(const LinearTerm& term, const std::function<BlockInfo(double*)>& 
 }
 
 bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* out) {
+  return Linearize(term, infos, dynamic_cast<const TangentCost*>(term.cost), out);
+}
+
+bool Linearize(const LinearTerm& term, const BlockInfo* infos, const TangentCost* tangent_cost,
+               LinearizedTerm* out) {
   const int rows = term.cost->num_residuals();
   const auto& sizes = term.cost->parameter_block_sizes();
   const std::size_t n = term.blocks.size();
@@ -43,7 +48,6 @@ bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* o
   jac.assign(n, nullptr);
   out->r.resize(rows);
   out->J.resize(n);
-  const auto* tangent_cost = dynamic_cast<const TangentCost*>(term.cost);
   if (tangent_cost) {
     for (std::size_t k = 0; k < n; ++k) {
       out->J[k].resize(rows, infos[k].tangent);
@@ -71,11 +75,14 @@ bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* o
       if (!out->J[k].allFinite()) return false;
     }
   }
+  const double sq = out->r.squaredNorm();
+  if (!std::isfinite(sq)) return false;
+  out->cost = 0.5 * sq;
   if (!term.loss) return true;
   // Ceres' corrector (the robustified Gauss-Newton model of rho(|r|^2) / 2).
-  const double sq = out->r.squaredNorm();
   double rho[3];
   term.loss->Evaluate(sq, rho);
+  out->cost = 0.5 * rho[0];
   if (!(rho[1] > 0)) {  // a flat loss: the term carries no information here
     out->r.setZero();
     for (auto& J : out->J) J.setZero(J.rows(), J.cols());

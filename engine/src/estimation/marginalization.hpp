@@ -46,6 +46,7 @@ struct LinearizedTerm {
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Eigen::VectorXd r;
   std::vector<Jacobian> J;  ///< per block of the term: rows x tangent (empty when constant)
+  double cost = 0;          ///< 0.5 rho(|r|^2) of the residual before the corrector
 };
 
 /// Evaluates `term` at the blocks' current values, `infos` holding the
@@ -54,6 +55,11 @@ struct LinearizedTerm {
 /// through their ambient Jacobians and the blocks' PlusJacobian. false when the
 /// cost cannot be evaluated there.
 bool Linearize(const LinearTerm& term, const BlockInfo* infos, LinearizedTerm* out);
+/// The same with `term.cost` as a TangentCost given (nullptr: it is not one), for
+/// callers that linearise a term many times: the cross-cast costs about as much
+/// as a small residual.
+bool Linearize(const LinearTerm& term, const BlockInfo* infos, const TangentCost* tangent_cost,
+               LinearizedTerm* out);
 /// The same, looking each block up with `info`.
 bool Linearize(const LinearTerm& term, const std::function<BlockInfo(double*)>& info, LinearizedTerm* out);
 

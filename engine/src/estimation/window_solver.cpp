@@ -1,12 +1,10 @@
 #include "estimation/window_solver.hpp"
 
 #include <Eigen/Geometry>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
 
 #include "kestrel/so3.hpp"
 
@@ -30,10 +28,29 @@ bool TermCost(const LinearTerm& term, double* cost) {
 
 namespace {
 
-struct Column {
-  BlockInfo info;
-  int offset = 0;
-};
+/// Adds one linearised term's J^T r to g and its J^T J blocks to H (lower
+/// triangle; every column block 3 wide, block c at column 3 c). M: the number of
+/// residuals when fixed at compile time.
+template <int M>
+void Accumulate(const LinearizedTerm& lt, const int* term_cols, const char* nonzero, std::size_t nb,
+                Eigen::VectorXd* g, BlockEnvelopeMatrix* H) {
+  using Jacobian3 = Eigen::Map<const Eigen::Matrix<double, M, 3, Eigen::RowMajor>>;
+  using Residual = Eigen::Map<const Eigen::Matrix<double, M, 1>>;
+  const Eigen::Index m = lt.r.size();
+  const Residual r(lt.r.data(), m);
+  for (std::size_t a = 0; a < nb; ++a) {
+    if (!nonzero[a]) continue;
+    const int ca = term_cols[a];
+    const Jacobian3 Ja(lt.J[a].data(), m, 3);
+    g->segment<3>(3 * ca).noalias() += Ja.transpose() * r;
+    for (std::size_t c = 0; c < nb; ++c) {
+      const int cc = term_cols[c];
+      if (!nonzero[c] || cc > ca) continue;  // the upper triangle: its mirror is added
+      // 3 x 3 results: the coefficient-based product, not a GEMM.
+      H->AddBlock(ca, cc, Ja.transpose().lazyProduct(Jacobian3(lt.J[c].data(), m, 3)));
+    }
+  }
+}
 
 /// x [+] delta for one block, in place.
 void Plus(const BlockInfo& b, const double* delta) {
@@ -60,6 +77,29 @@ bool TotalCost(const std::vector<LinearTerm>& terms, double* cost) {
 
 }  // namespace
 
+void WindowSolver::BlockIndex::Reset(std::size_t expected) {
+  std::size_t size = 16;
+  while (size < 2 * expected) size *= 2;
+  slots_.assign(size, {nullptr, 0});
+}
+
+int* WindowSolver::BlockIndex::Find(const double* block, bool* inserted) {
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t h = (reinterpret_cast<std::uintptr_t>(block) >> 3) * 0x9E3779B97F4A7C15ull;
+  for (std::size_t i = h >> 40;; ++i) {
+    auto& slot = slots_[i & mask];
+    if (slot.first == block) {
+      *inserted = false;
+      return &slot.second;
+    }
+    if (!slot.first) {
+      slot.first = block;
+      *inserted = true;
+      return &slot.second;
+    }
+  }
+}
+
 SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std::function<BlockInfo(double*)>& info,
                                 const WindowSolverOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -67,17 +107,31 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
   SolveReport rep;
   rep.usable = true;
   // Columns of the variable blocks, in order of first appearance; shared blocks
-  // (BlockInfo::shared) after all the others.
-  std::unordered_map<const double*, int> index;
-  std::vector<Column> cols;
-  int n = 0;
+  // (BlockInfo::shared) after all the others. Per term, its blocks' columns
+  // (-1: constant) and the BlockInfos Linearize takes, flat.
+  std::size_t occurrences = 0;
+  for (const auto& t : terms) occurrences += t.blocks.size();
+  index_.Reset(occurrences);
+  cols_.clear();
+  term_start_.assign(1, 0);
+  term_cols_.clear();
+  term_infos_.clear();
+  tangent_costs_.clear();
+  term_workspace_.clear();
+  std::vector<Column>& cols = cols_;
+  int n = 0, ambient = 0;
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& t : terms)
       for (double* b : t.blocks) {
-        if (index.count(b)) continue;
+        bool inserted = false;
+        int* col = index_.Find(b, &inserted);
+        if (!inserted && *col != kPending) continue;
         const BlockInfo bi = info(b);
-        if (bi.shared && pass == 0) continue;
-        index[b] = bi.tangent > 0 ? static_cast<int>(cols.size()) : -1;
+        if (bi.shared && pass == 0) {
+          *col = kPending;
+          continue;
+        }
+        *col = bi.tangent > 0 ? static_cast<int>(cols.size()) : -1;
         if (bi.tangent == 0) continue;
         if (bi.tangent > 3) {
           rep.usable = false;
@@ -87,93 +141,83 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
         }
         // Every block takes 3 columns: a smaller one (a variable of dim 1 or 2) leaves the
         // rest with zero Jacobian and gradient, where the damping gives a zero step.
-        cols.push_back({bi, n});
+        cols.push_back({bi, ambient});
         n += 3;
+        ambient += bi.ambient;
       }
   }
   if (terms.empty() || n == 0) {
     rep.empty = true;
     return rep;
   }
-  std::vector<std::vector<double>> saved(cols.size());
-  auto save = [&] {
-    for (std::size_t c = 0; c < cols.size(); ++c)
-      saved[c].assign(cols[c].info.data, cols[c].info.data + cols[c].info.ambient);
-  };
-  auto restore = [&] {
-    for (std::size_t c = 0; c < cols.size(); ++c) std::copy(saved[c].begin(), saved[c].end(), cols[c].info.data);
-  };
-  double cost = 0;
-  if (!TotalCost(terms, &cost)) {
-    rep.usable = false;
-    rep.termination = "FAILURE";
-    rep.message = "a residual cannot be evaluated at the initial values";
-    return rep;
-  }
-  rep.initial_cost = cost;
-  double radius = o.initial_trust_region_radius, nu = 2.0;
-  bool analysed = false;
-  Eigen::VectorXd g(n), diag(n), delta(n);
-  Eigen::SparseMatrix<double>& H = H_;
-  H.resize(n, n);
-  LinearizedTerm lt;
-  std::vector<char> nonzero;
-  bool relinearize = true;
-  // The block pattern of J^T J (lower triangle), fixed within a solve.
-  std::unordered_map<long long, int> block_of;
-  blocks_.clear();
-  block_at_.clear();
-  value_at_.clear();
-  auto block = [&](int ra, int cb) {
-    const long long key = static_cast<long long>(ra) * static_cast<long long>(cols.size()) + cb;
-    auto it = block_of.find(key);
-    if (it != block_of.end()) return it->second;
-    const int id = static_cast<int>(blocks_.size());
-    block_of.emplace(key, id);
-    blocks_.push_back(Eigen::Matrix3d::Zero());
-    block_at_.emplace_back(ra, cb);
-    return id;
-  };
-  for (std::size_t c = 0; c < cols.size(); ++c) block(static_cast<int>(c), static_cast<int>(c));
-  // Per term: the block ids of its (a, c) pairs, found once.
-  std::vector<std::vector<int>> pair_ids(terms.size());
-  std::vector<std::vector<int>> term_cols(terms.size());
-  std::vector<std::vector<BlockInfo>> term_infos(terms.size());  // Linearize's input, found once
-  for (std::size_t t = 0; t < terms.size(); ++t) {
-    for (double* b : terms[t].blocks) {
-      const int c = index.at(b);
-      term_cols[t].push_back(c);
+  // The envelope of J^T J's lower triangle: each block row from the first block
+  // column a term ties it to.
+  block_first_.resize(cols.size());
+  for (std::size_t c = 0; c < cols.size(); ++c) block_first_[c] = static_cast<int>(c);
+  for (const auto& t : terms) {
+    const std::size_t begin = term_cols_.size();
+    for (double* b : t.blocks) {
+      bool inserted = false;
+      const int c = *index_.Find(b, &inserted);
+      term_cols_.push_back(c);
       if (c >= 0) {
-        term_infos[t].push_back(cols[c].info);
+        term_infos_.push_back(cols[c].info);
       } else {
         BlockInfo constant;
         constant.data = b;
-        term_infos[t].push_back(constant);
+        term_infos_.push_back(constant);
       }
     }
-    for (std::size_t a = 0; a < term_cols[t].size(); ++a)
-      for (std::size_t c = 0; c < term_cols[t].size(); ++c) {
-        const int ca = term_cols[t][a], cc = term_cols[t][c];
-        pair_ids[t].push_back(ca < 0 || cc < 0 || cc > ca ? -1 : block(ca, cc));
+    for (std::size_t a = begin; a < term_cols_.size(); ++a)
+      for (std::size_t c = begin; c < term_cols_.size(); ++c) {
+        const int ca = term_cols_[a], cc = term_cols_[c];
+        if (ca >= 0 && cc >= 0 && cc < block_first_[ca]) block_first_[ca] = cc;
       }
+    term_start_.push_back(term_cols_.size());
+    tangent_costs_.push_back(dynamic_cast<const TangentCost*>(t.cost));
+    // One linearisation workspace per term shape (residuals, and each block's
+    // tangent size): its Jacobians keep their sizes from term to term and from
+    // solve to solve, so that linearising allocates nothing in steady state.
+    std::uint64_t shape = static_cast<std::uint64_t>(t.cost->num_residuals());
+    for (std::size_t a = begin; a < term_infos_.size(); ++a)
+      shape = shape * 1000003u + static_cast<std::uint64_t>(term_infos_[a].tangent + 1);
+    term_workspace_.push_back(&workspaces_[shape]);
   }
+  H_.Reset(block_first_);
+  saved_.resize(ambient);
+  auto save = [&] {
+    for (const auto& c : cols) std::copy(c.info.data, c.info.data + c.info.ambient, saved_.data() + c.saved);
+  };
+  auto restore = [&] {
+    for (const auto& c : cols) std::copy(saved_.data() + c.saved, saved_.data() + c.saved + c.info.ambient, c.info.data);
+  };
+  double cost = 0;
+  double radius = o.initial_trust_region_radius, nu = 2.0;
+  Eigen::VectorXd g(n), diag(n), delta(n), Hd(n);
+  std::vector<char>& nonzero = nonzero_;
+  bool relinearize = true;
   rep.termination = "NO_CONVERGENCE";
   rep.message = "maximum number of iterations reached";
   for (int it = 0; it < o.max_iterations; ++it) {
     if (relinearize) {
-      for (auto& b : blocks_) b.setZero();
+      H_.SetZero();
       g.setZero();
+      double linearized_cost = 0;
       for (std::size_t t = 0; t < terms.size(); ++t) {
-        if (!Linearize(terms[t], term_infos[t].data(), &lt)) {
+        const std::size_t begin = term_start_[t], nb = term_start_[t + 1] - begin;
+        const int* term_cols = term_cols_.data() + begin;
+        LinearizedTerm& lt = *term_workspace_[t];
+        if (!Linearize(terms[t], term_infos_.data() + begin, tangent_costs_[t], &lt)) {
           rep.usable = false;
           rep.termination = "FAILURE";
-          rep.message = "a residual or its Jacobian cannot be evaluated";
-          restore();
+          rep.message = it == 0 ? "a residual cannot be evaluated at the initial values"
+                                : "a residual or its Jacobian cannot be evaluated";
+          if (it > 0) restore();
           return rep;
         }
-        const std::size_t nb = term_cols[t].size();
+        linearized_cost += lt.cost;
         for (std::size_t a = 0; a < nb; ++a) {
-          const int ca = term_cols[t][a];
+          const int ca = term_cols[a];
           if (ca < 0 || cols[ca].info.tangent == 3 || lt.J[a].size() == 0) continue;
           LinearizedTerm::Jacobian padded = LinearizedTerm::Jacobian::Zero(lt.J[a].rows(), 3);
           padded.leftCols(lt.J[a].cols()) = lt.J[a];
@@ -184,53 +228,20 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
         // no products for them.
         nonzero.assign(nb, 0);
         for (std::size_t a = 0; a < nb; ++a)
-          nonzero[a] = term_cols[t][a] >= 0 && lt.J[a].size() > 0 && !lt.J[a].isZero(0.0);
-        for (std::size_t a = 0; a < nb; ++a) {
-          const int ca = term_cols[t][a];
-          if (!nonzero[a]) continue;
-          g.segment<3>(cols[ca].offset).noalias() += lt.J[a].transpose() * lt.r;
-          for (std::size_t c = 0; c < nb; ++c) {
-            const int id = pair_ids[t][a * nb + c];
-            if (id < 0 || !nonzero[c]) continue;
-            // 3 x 3 results: the coefficient-based product, not a GEMM.
-            blocks_[id].noalias() += lt.J[a].transpose().lazyProduct(lt.J[c]);
-          }
+          nonzero[a] = term_cols[a] >= 0 && lt.J[a].size() > 0 && !lt.J[a].isZero(0.0);
+        switch (lt.r.size()) {  // the common residual sizes with fixed-size, unrolled products
+          case 1: Accumulate<1>(lt, term_cols, nonzero.data(), nb, &g, &H_); break;
+          case 3: Accumulate<3>(lt, term_cols, nonzero.data(), nb, &g, &H_); break;
+          case 6: Accumulate<6>(lt, term_cols, nonzero.data(), nb, &g, &H_); break;
+          case 9: Accumulate<9>(lt, term_cols, nonzero.data(), nb, &g, &H_); break;
+          default: Accumulate<Eigen::Dynamic>(lt, term_cols, nonzero.data(), nb, &g, &H_);
         }
       }
-      if (value_at_.empty()) {  // the pattern, once per solve; then values in place
-        triplets_.clear();
-        for (std::size_t k = 0; k < blocks_.size(); ++k) {
-          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              if (ro + i >= co + j) triplets_.emplace_back(ro + i, co + j, 0.0);
-        }
-        H.setFromTriplets(triplets_.begin(), triplets_.end());
-        H.makeCompressed();
-        for (std::size_t k = 0; k < blocks_.size(); ++k) {
-          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-              if (ro + i < co + j) continue;
-              const int col = co + j;
-              const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[col];
-              const int* end = H.innerIndexPtr() + H.outerIndexPtr()[col + 1];
-              value_at_.push_back(static_cast<int>(std::lower_bound(begin, end, ro + i) - H.innerIndexPtr()));
-            }
-        }
+      if (it == 0) {
+        cost = linearized_cost;  // the initial values'
+        rep.initial_cost = cost;
       }
-      {
-        double* values = H.valuePtr();
-        std::size_t v = 0;
-        for (std::size_t k = 0; k < blocks_.size(); ++k) {
-          const int ro = cols[block_at_[k].first].offset, co = cols[block_at_[k].second].offset;
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              if (ro + i >= co + j) values[value_at_[v++]] = blocks_[k](i, j);
-        }
-      }
-      diag = H.diagonal();
-      A_ = H;  // same pattern: the damping only changes its diagonal
+      for (int i = 0; i < n; ++i) diag[i] = H_.diagonal(i);
       if (g.lpNorm<Eigen::Infinity>() <= o.gradient_tolerance) {
         rep.termination = "CONVERGENCE";
         rep.message = "gradient tolerance reached";
@@ -239,35 +250,29 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
       relinearize = false;
     }
     // (J^T J + D / radius) delta = -g, D = diag(J^T J) clamped as in Ceres.
-    // Lower triangle, sorted rows, diagonal present: each column starts with its diagonal.
-    for (int i = 0; i < n; ++i)
-      A_.valuePtr()[A_.outerIndexPtr()[i]] = diag[i] + std::clamp(diag[i], 1e-6, 1e32) / radius;
-    if (!analysed) {
-      ldlt_.analyzePattern(A_);
-      analysed = true;
-    }
-    ldlt_.factorize(A_);
-    auto& ldlt = ldlt_;
+    A_.CopyValues(H_);
+    for (int i = 0; i < n; ++i) A_.AddToDiagonal(i, std::clamp(diag[i], 1e-6, 1e32) / radius);
     ++rep.iterations;
-    if (ldlt.info() != Eigen::Success) {
+    if (!A_.FactorizeLdlt()) {
       radius /= nu;
       nu *= 2;
       continue;
     }
-    delta = ldlt.solve(-g);
+    delta = -g;
+    A_.SolveLdlt(&delta);
     if (!delta.allFinite()) {
       radius /= nu;
       nu *= 2;
       continue;
     }
     // Model decrease of 0.5 |J d + r|^2: -(g^T d + 0.5 d^T H d).
-    const Eigen::VectorXd Hd = H.selfadjointView<Eigen::Lower>() * delta;
+    H_.MultiplySymmetric(delta, &Hd);
     const double model = -(g.dot(delta) + 0.5 * delta.dot(Hd));
     save();
     double xnorm = 0;
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      for (double v : saved[c]) xnorm += v * v;
-      Plus(cols[c].info, delta.data() + cols[c].offset);
+      for (int i = 0; i < cols[c].info.ambient; ++i) xnorm += saved_[cols[c].saved + i] * saved_[cols[c].saved + i];
+      Plus(cols[c].info, delta.data() + 3 * c);  // block c: columns 3c..3c+2
     }
     xnorm = std::sqrt(xnorm);
     double trial = 0;

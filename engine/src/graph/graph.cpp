@@ -84,6 +84,7 @@ int Graph::StateAtOrBefore(int body, Time t) const {
 
 std::vector<double*> Graph::ParameterBlocks(const GraphFactor& f) {
   std::vector<double*> blocks;
+  blocks.reserve(f.states.size() * StateBlocks::kNumBlocks + f.variables.size());
   for (const auto& s : f.states) {
     StateBlocks& b = Blocks(s);
     for (int k = 0; k < StateBlocks::kNumBlocks; ++k) blocks.push_back(b.Block(k));
