@@ -115,11 +115,26 @@ Vector9d ImuFactor::UnwhitenedResidual(const NavState& x_i, const NavState& x_j)
   return r;
 }
 
+bool ImuFactor::Whitening(Matrix9d* L_inv) const {
+  const Preintegration& pim = *pim_;
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  if (!cache_.valid || cache_.revision != pim.revision()) {
+    Matrix9d L;
+    cache_.valid = false;
+    if (!Factorize(pim.Covariance(), &L)) return false;
+    cache_.L_inv = L.triangularView<Eigen::Lower>().solve(Matrix9d::Identity());
+    if (!cache_.L_inv.allFinite()) return false;
+    cache_.revision = pim.revision();
+    cache_.valid = true;
+  }
+  *L_inv = cache_.L_inv;
+  return true;
+}
+
 bool ImuFactor::Evaluate(const NavState* const* states, double* residual,
                          double* const* jacobians) const {
-  Matrix9d L_dense;
-  if (!Factorize(pim_->Covariance(), &L_dense)) return false;
-  const auto L = L_dense.triangularView<Eigen::Lower>();
+  Matrix9d L_inv;  // lower triangular; as a dense matrix its fixed-size products unroll
+  if (!Whitening(&L_inv)) return false;
 
   const bool want_i = jacobians && jacobians[0];
   const bool want_j = jacobians && jacobians[1];
@@ -128,16 +143,16 @@ bool ImuFactor::Evaluate(const NavState* const* states, double* residual,
   Compute(*states[0], *states[1], &r, want_i ? &J_i : nullptr, want_j ? &J_j : nullptr);
 
   Eigen::Map<Vector9d> out(residual);
-  out = L.solve(r);
+  out.noalias() = L_inv * r;
   if (!out.allFinite()) return false;
   if (want_i) {
     Eigen::Map<Jacobian9> J(jacobians[0]);
-    J = L.solve(J_i);
+    J.noalias() = L_inv.lazyProduct(J_i);
     if (!J.allFinite()) return false;
   }
   if (want_j) {
     Eigen::Map<Jacobian9> J(jacobians[1]);
-    J = L.solve(J_j);
+    J.noalias() = L_inv.lazyProduct(J_j);
     if (!J.allFinite()) return false;
   }
   return true;

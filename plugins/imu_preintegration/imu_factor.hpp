@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
 
 #include "kestrel/nav_state.hpp"
 #include "kestrel/state_residual.hpp"
@@ -59,7 +60,20 @@ class ImuFactor final : public StateResidual {
                Eigen::Matrix<double, 9, 15, Eigen::RowMajor>* J_i,
                Eigen::Matrix<double, 9, 15, Eigen::RowMajor>* J_j) const;
 
+  /// L^-1 for the preintegration as it is now: from the cache when the
+  /// preintegration's revision() is the one the cache was filled at (nothing
+  /// integrated or re-preintegrated since), else factorised anew. False when
+  /// the covariance cannot be factorised.
+  bool Whitening(Matrix9d* L_inv) const;
+
   std::shared_ptr<const Preintegration> pim_;
+  struct WhiteningCache {
+    bool valid = false;
+    std::pair<std::uint64_t, std::uint64_t> revision;
+    Matrix9d L_inv;
+  };
+  mutable std::mutex cache_mutex_;  ///< evaluations may run on several threads (Ceres num_threads)
+  mutable WhiteningCache cache_;
 };
 
 /// Bias random walk between states (i, j) = (states[0], states[1]), dt seconds

@@ -1,5 +1,7 @@
 #include "preintegration.hpp"
 
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -81,9 +83,16 @@ bool ImuNoise::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+std::uint64_t NextOrigin() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
 Preintegration::Preintegration(const ImuNoise& noise, const Vector3d& ba_bar,
                                const Vector3d& bg_bar)
-    : noise_(noise), ba_bar_(ba_bar), bg_bar_(bg_bar) {}
+    : noise_(noise), origin_(NextOrigin()), ba_bar_(ba_bar), bg_bar_(bg_bar) {}
 
 void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double dt) {
   if (dt == 0.0) return;
@@ -92,6 +101,7 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
                  __FILE__, __LINE__, dt);
     std::abort();
   }
+  ++samples_;
   // The update of docs/math.md, carried in the "start frame" form described in
   // preintegration.hpp: the rotation error and J_R_bg are kept premultiplied by
   // dR (theta = dR dphi), which makes the rotation rows of the transition the

@@ -239,11 +239,40 @@ TEST(ImuFactor, SeesInPlaceRepreintegration) {
   ImuFactor factor(pim);
   const NavState x_i = RandomState(3), x_j = RandomState(4);
   const Vector9d before = factor.UnwhitenedResidual(x_i, x_j);
+  const NavState* states[] = {&x_i, &x_j};
+  Vector9d whitened_before;
+  ASSERT_TRUE(factor.Evaluate(states, whitened_before.data(), nullptr));  // fills the whitening cache
   // Another stretch of data (a re-linearisation alone changes the residual
   // only to second order, the bias correction being first-order exact).
   *pim = *MakePim(Vector3d(0.1, 0, 0), Vector3d(0, 0.02, 0), 9.0);
   EXPECT_GT((factor.UnwhitenedResidual(x_i, x_j) - before).norm(), 1e-2);
   EXPECT_EQ(factor.preintegration().bg_bar(), Vector3d(0, 0.02, 0));
+  // Whitened with the new covariance, as a factor made on the new one is.
+  ImuFactor fresh(std::make_shared<Preintegration>(*pim));
+  Vector9d whitened, expected;
+  ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));
+  ASSERT_TRUE(fresh.Evaluate(states, expected.data(), nullptr));
+  EXPECT_EQ(whitened, expected);
+  EXPECT_GT((whitened - whitened_before).norm(), 1e-2);
+  // A re-preintegration at another bias point only (same data, same length),
+  // and one at the same bias point and length over other data: each whitens
+  // with its own covariance.
+  for (const double t0 : {9.0, 11.0}) {
+    *pim = *MakePim(Vector3d(0.3, 0, 0), Vector3d(0, 0.02, 0), t0);
+    ImuFactor fresh2(std::make_shared<Preintegration>(*pim));
+    ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));
+    ASSERT_TRUE(fresh2.Evaluate(states, expected.data(), nullptr));
+    EXPECT_EQ(whitened, expected) << t0;
+  }
+  // One more sample changes the revision too.
+  const auto before_sample = pim->revision();
+  pim->Integrate(Vector3d(0.1, 0.2, 9.8), Vector3d(0.01, 0, 0), 0.005);
+  EXPECT_NE(pim->revision(), before_sample);
+  ImuFactor fresh3(std::make_shared<Preintegration>(*pim));
+  EXPECT_EQ(fresh3.preintegration().revision(), pim->revision());  // a copy: the same contents, the same revision
+  ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));
+  ASSERT_TRUE(fresh3.Evaluate(states, expected.data(), nullptr));
+  EXPECT_EQ(whitened, expected);
 }
 
 // ---- BiasRandomWalkFactor ----

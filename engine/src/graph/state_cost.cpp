@@ -171,9 +171,11 @@ bool StateCost::EvaluateImpl(double const* const* parameters, double* residuals,
             Eigen::Map<RowMat>(out, rows, tangent ? 3 : StateBlocks::kAmbientSizes[j]).setZero();
         continue;
       }
-      const Eigen::Map<const RowMat> J_k(w.J_ptrs[k], rows, D);
-      Eigen::Map<RowMat> J(identity[b] ? w.J_ptrs[k] : w.J_product.data(), rows, D);
-      if (!identity[b]) J.noalias() = J_k * J_slot_base[b];
+      using RowsByD = Eigen::Matrix<double, Eigen::Dynamic, D, Eigen::RowMajor>;
+      const Eigen::Map<const RowsByD> J_k(w.J_ptrs[k], rows, D);
+      Eigen::Map<RowsByD> J(identity[b] ? w.J_ptrs[k] : w.J_product.data(), rows, D);
+      // A few rows by 15 x 15: the coefficient-based product, not a GEMM.
+      if (!identity[b]) J.noalias() = J_k.lazyProduct(J_slot_base[b]);
       for (int j = 0; j < B; ++j) {
         double* out = jacobians[B * b + j];
         if (!out) continue;
