@@ -2,6 +2,8 @@
 
 #include <matio.h>
 
+#include <boost/config.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -224,3 +226,9 @@ std::optional<Measurement> MatSource::Next() {
 }
 
 }  // namespace kestrel::mat_source
+
+// The reader library's one entry point (reader_loader.hpp): opens the source;
+// errors are thrown as the engine's exceptions, which both sides share.
+extern "C" BOOST_SYMBOL_EXPORT kestrel::DataSource* kestrel_mat_reader_open(const kestrel::SourceSetup& setup) {
+  return new kestrel::mat_source::MatSource(setup);
+}

@@ -1,5 +1,5 @@
 #include "kestrel/plugin.hpp"
-#include "mat_source.hpp"
+#include "reader_loader.hpp"
 
 namespace {
 
@@ -46,7 +46,7 @@ that do not increase.)";
   d.schema.Path("file", "the .mat file (relative to the pipeline file)");
   d.schema.String("time", "the variable holding the stamps in seconds (one row or column)").Optional();
   d.schema.Map("topics", topic, "topic name -> {variable, type, time, columns, time_offset_s}");
-  d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::mat_source::MatSource>(s); };
+  d.make_source = [](const kestrel::SourceSetup& s) { return std::make_unique<kestrel::mat_source::DeferredMatSource>(s); };
   return d;
 }
 

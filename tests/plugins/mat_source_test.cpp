@@ -74,6 +74,23 @@ class MatSourceTest : public ::testing::Test {
   PluginRegistry registry_;
 };
 
+// The plugin does not link libmatio: the reader is its own library (mat.d/),
+// opened with the first .mat file; without it, opening names the missing file.
+TEST_F(MatSourceTest, TheReaderLibraryIsOpenedWithTheFileAndItsAbsenceIsNamed) {
+  test::TempDir plugins;
+  std::filesystem::copy_file(std::string(KESTREL_BUNDLED_PLUGIN_DIR) + "/mat.so", plugins.File("mat.so"));
+  PluginRegistry lonely;
+  lonely.Scan({plugins.path()});
+  try {
+    test::OpenSource(lonely, "mat", dir_.File("data.yaml"),
+                     "file: " + dir_.File("t.mat") + "\ntime: ts\ntopics:\n  /imu: {variable: imu, type: imu}\n");
+    FAIL() << "opened without its reader";
+  } catch (const PluginError& e) {
+    const std::string reader = (std::filesystem::canonical(plugins.path()) / "mat.d" / "mat_reader.so").string();
+    EXPECT_NE(std::string(e.what()).find(reader + " is missing"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(MatSourceTest, RowsColumnsIntegersAndColumnsReadBackExactly) {
   auto all = ReadAll("time: ts\ntopics:\n  /imu: {variable: imu, type: imu}\n  /gt: {variable: gt, type: position}\n"
                      "  /zv: {variable: zv, type: flag}\n  /az: {variable: imu, type: scalar, columns: [2], time_offset_s: 0.001}\n");
