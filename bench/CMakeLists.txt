@@ -14,7 +14,7 @@ if(NOT benchmark_FOUND)
     "Everything else builds as usual.")
   return()
 endif()
-message(STATUS "Kestrel: Google Benchmark ${benchmark_VERSION}: building kestrel_bench_preintegration")
+message(STATUS "Kestrel: Google Benchmark ${benchmark_VERSION}: building kestrel_bench_preintegration, kestrel_bench_window_factorization")
 
 # Plugin internals are benchmarked by compiling the plugin's source in, as the
 # plugin tests do (tests/CMakeLists.txt).
@@ -24,3 +24,8 @@ add_executable(kestrel_bench_preintegration
   ${KESTREL_BENCH_PLUGIN_DIR}/imu_preintegration/preintegration.cpp)
 target_include_directories(kestrel_bench_preintegration PRIVATE ${KESTREL_BENCH_PLUGIN_DIR})
 target_link_libraries(kestrel_bench_preintegration PRIVATE kestrel benchmark::benchmark)
+
+# The fixed-lag window's factorisation against Eigen's simplicial sparse LDL^T
+# on a matrix of the study window's shape (engine internals: kestrel_internal).
+add_executable(kestrel_bench_window_factorization window_factorization_bench.cpp)
+target_link_libraries(kestrel_bench_window_factorization PRIVATE kestrel_internal benchmark::benchmark)

@@ -6,7 +6,9 @@
 #
 #   1. micro: build/bin/kestrel_bench_preintegration (Google Benchmark): IMU
 #      preintegration per sample, with bias Jacobians and covariance, beside two
-#      baselines measured in the same run (deltas only; naive dense 15x15).
+#      baselines measured in the same run (deltas only; naive dense 15x15);
+#      build/bin/kestrel_bench_window_factorization: the fixed-lag window's
+#      factorisation against Eigen's simplicial sparse LDL^T on the same matrix.
 #   2. whole runs on the study scenario, every factor on (configs/study/uav_ugv.yaml
 #      + altimeter + hover + velocity), data from `kestrel simulate
 #      configs/scenarios/uav_ugv.yaml --csv`: batch and fixed_lag at 1, 3, 10 s
@@ -70,6 +72,13 @@ if [ -x "$micro" ]; then
   "${cmd[@]}" > "$out/micro.txt" 2>&1 || { cat "$out/micro.txt"; exit 1; }
 else
   echo "bench: $micro not built (Google Benchmark, libbenchmark-dev, missing?): micro-benchmark skipped"
+fi
+factor="$build/bin/kestrel_bench_window_factorization"
+if [ -x "$factor" ]; then
+  cmd=("$factor" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+       --benchmark_min_time=0.2 --benchmark_out="$out/factorization.json" --benchmark_out_format=json)
+  say "${cmd[*]}"
+  "${cmd[@]}" > "$out/factorization.txt" 2>&1 || { cat "$out/factorization.txt"; exit 1; }
 fi
 
 # ---- data ---------------------------------------------------------------------
@@ -162,6 +171,26 @@ if os.path.exists(micro_path):
         d = med.get(f"BM_Baseline_DeltasOnly/{n}")
         nv = med.get(f"BM_Baseline_NaiveDense15/{n}")
         emit(f"| {n} | {f:.0f} | {s:.0f} | {d:.0f} | {nv:.0f} | {f/d:.1f} | {nv/f:.1f} |")
+    emit()
+
+fact_path = os.path.join(out, "factorization.json")
+if os.path.exists(fact_path):
+    med = {}
+    for b in json.load(open(fact_path))["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            med[b["run_name"]] = b["cpu_time"]  # us
+    emit("## The window's linear solve: copy, factorise, solve (median of 5; CPU us)")
+    emit()
+    emit("| window (time steps) | block envelope LDL^T | Eigen simplicial LDL^T, analysed each solve | same, factorisation only | ratio to the envelope |")
+    emit("|---|---|---|---|---|")
+    for n in (11, 31, 101):
+        e = med.get(f"BM_BlockEnvelope/{n}")
+        a = med.get(f"BM_SimplicialLdlt_AnalysedEachSolve/{n}")
+        f = med.get(f"BM_SimplicialLdlt_FactorizeOnly/{n}")
+        if None in (e, a, f):
+            emit(f"| {n} | (missing from {fact_path}) | | | |")
+            continue
+        emit(f"| {n} | {e:.1f} | {a:.1f} | {f:.1f} | {a/e:.1f} / {f/e:.1f} |")
     emit()
 
 def parse_time(path):
