@@ -48,6 +48,7 @@ kestrel_test(engine_tests
   engine/truth_metrics_test.cpp
   engine/trajectory_archive_test.cpp
   engine/envelope_cholesky_test.cpp
+  engine/window_solver_test.cpp
   engine/latency_histogram_test.cpp
   engine/solution_health_test.cpp
   engine/frames_test.cpp

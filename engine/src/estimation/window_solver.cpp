@@ -210,7 +210,7 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
         if (!Linearize(terms[t], term_infos_.data() + begin, tangent_costs_[t], &lt)) {
           rep.usable = false;
           rep.termination = "FAILURE";
-          rep.message = it == 0 ? "a residual cannot be evaluated at the initial values"
+          rep.message = it == 0 ? "a residual or its Jacobian cannot be evaluated at the initial values"
                                 : "a residual or its Jacobian cannot be evaluated";
           if (it > 0) restore();
           return rep;
@@ -278,31 +278,33 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
     double trial = 0;
     const bool ok = TotalCost(terms, &trial);
     const double ratio = ok && model > 0 ? (cost - trial) / model : -1.0;
-    if (ok && ratio > 1e-3) {
-      const double change = cost - trial;
+    const bool accept = ok && ratio > 1e-3;
+    // The tolerances are checked on every evaluated step, taken or not, as in
+    // Ceres' trust-region minimiser: a step that changes the cost by less than
+    // the function tolerance (either way: near the minimum, rounding decides the
+    // sign) or moves less than the parameter tolerance ends the solve. Checking
+    // taken steps only had a converged update shrink its radius step after step
+    // (7.4 iterations per update on pyshoe_vicon_zupt, 2 of 3 at the budget).
+    const char* converged = nullptr;
+    if (ok && std::abs(cost - trial) <= o.function_tolerance * std::max(cost, 1e-300))
+      converged = "function tolerance reached";
+    else if (ok && delta.norm() <= o.parameter_tolerance * (xnorm + o.parameter_tolerance))
+      converged = "parameter tolerance reached";
+    if (accept) {
       cost = trial;
       radius = std::min(1e16, radius / std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * ratio - 1.0, 3)));
       nu = 2.0;
       relinearize = true;
-      if (change <= o.function_tolerance * std::max(cost + change, 1e-300)) {
-        rep.termination = "CONVERGENCE";
-        rep.message = "function tolerance reached";
-        break;
-      }
-      if (delta.norm() <= o.parameter_tolerance * (xnorm + o.parameter_tolerance)) {
-        rep.termination = "CONVERGENCE";
-        rep.message = "parameter tolerance reached";
-        break;
-      }
     } else {
       restore();
       radius /= nu;
       nu *= 2;
-      if (radius < 1e-32) {
-        rep.termination = "CONVERGENCE";
-        rep.message = "the trust region shrank to nothing: no step decreases the cost";
-        break;
-      }
+      if (!converged && radius < 1e-32) converged = "the trust region shrank to nothing: no step decreases the cost";
+    }
+    if (converged) {
+      rep.termination = "CONVERGENCE";
+      rep.message = converged;
+      break;
     }
     if (o.max_time_s > 0 && elapsed() > o.max_time_s) {
       rep.message = "maximum solver time reached";

@@ -2,7 +2,8 @@
 // (marginalization.hpp): the fixed-lag smoother's window. It solves in the
 // tangent space of each block with the same damping rule as Ceres' LM
 // (diagonal of J^T J clamped to [1e-6, 1e32], divided by the trust-region
-// radius), but keeps no Ceres program: each update costs the evaluations and
+// radius) and the same termination tests (function and parameter tolerance on
+// every evaluated step, taken or not), but keeps no Ceres program: each update costs the evaluations and
 // one banded LDL^T per iteration (envelope_cholesky.hpp), not a problem set-up
 // (docs/performance.md).
 #pragma once
