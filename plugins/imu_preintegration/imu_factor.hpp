@@ -69,7 +69,7 @@ class ImuFactor final : public StateResidual {
   std::shared_ptr<const Preintegration> pim_;
   struct WhiteningCache {
     bool valid = false;
-    std::pair<std::uint64_t, std::uint64_t> revision;
+    std::uint64_t revision = 0;
     Matrix9d L_inv;
   };
   mutable std::mutex cache_mutex_;  ///< evaluations may run on several threads (Ceres num_threads)

@@ -84,7 +84,7 @@ bool ImuNoise::IsValid(std::string* error) const {
 }
 
 namespace {
-std::uint64_t NextOrigin() {
+std::uint64_t NextRevision() {
   static std::atomic<std::uint64_t> next{1};
   return next.fetch_add(1, std::memory_order_relaxed);
 }
@@ -92,7 +92,7 @@ std::uint64_t NextOrigin() {
 
 Preintegration::Preintegration(const ImuNoise& noise, const Vector3d& ba_bar,
                                const Vector3d& bg_bar)
-    : noise_(noise), origin_(NextOrigin()), ba_bar_(ba_bar), bg_bar_(bg_bar) {}
+    : noise_(noise), revision_(NextRevision()), ba_bar_(ba_bar), bg_bar_(bg_bar) {}
 
 void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double dt) {
   if (dt == 0.0) return;
@@ -101,7 +101,7 @@ void Preintegration::Integrate(const Vector3d& a_m, const Vector3d& w_m, double 
                  __FILE__, __LINE__, dt);
     std::abort();
   }
-  ++samples_;
+  revision_ = NextRevision();
   // The update of docs/math.md, carried in the "start frame" form described in
   // preintegration.hpp: the rotation error and J_R_bg are kept premultiplied by
   // dR (theta = dR dphi), which makes the rotation rows of the transition the

@@ -22,7 +22,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <utility>
 #include <string>
 #include <vector>
 
@@ -99,12 +98,14 @@ class Preintegration {
   const Eigen::Vector3d& ba_bar() const { return ba_bar_; }
   const Eigen::Vector3d& bg_bar() const { return bg_bar_; }
   const ImuNoise& noise() const { return noise_; }
-  /// Identifies what has been integrated: (a number unique to each constructed
-  /// accumulator, the samples integrated since). A copy or an assignment takes
-  /// the source's, so equal revisions mean equal contents; a re-preintegration
-  /// (a new accumulator assigned in place) or one more sample changes it. The
-  /// IMU factor keys its whitening cache by it.
-  std::pair<std::uint64_t, std::uint64_t> revision() const { return {origin_, samples_}; }
+  /// Identifies what has been integrated: a number drawn from one process-wide
+  /// counter when the accumulator is constructed and again at every integrated
+  /// sample. A copy or an assignment takes the source's, so equal revisions mean
+  /// equal contents; a re-preintegration (a new accumulator assigned in place),
+  /// one more sample, or two copies that go on integrating different samples
+  /// all get numbers never seen before. The IMU factor keys its whitening cache
+  /// by it.
+  std::uint64_t revision() const { return revision_; }
 
   /// dR * Exp(J_R_bg * (bg - bg_bar)): the bias-corrected rotation delta.
   Eigen::Matrix3d CorrectedDeltaR(const Eigen::Vector3d& bg) const;
@@ -127,8 +128,7 @@ class Preintegration {
 
  private:
   ImuNoise noise_;
-  std::uint64_t origin_;        ///< unique per constructed accumulator (revision())
-  std::uint64_t samples_ = 0;   ///< Integrate calls with dt > 0
+  std::uint64_t revision_;  ///< revision(): drawn anew at construction and at each integrated sample
   Eigen::Vector3d ba_bar_, bg_bar_;
   Eigen::Matrix3d dR_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d dV_ = Eigen::Vector3d::Zero();

@@ -273,6 +273,19 @@ TEST(ImuFactor, SeesInPlaceRepreintegration) {
   ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));
   ASSERT_TRUE(fresh3.Evaluate(states, expected.data(), nullptr));
   EXPECT_EQ(whitened, expected);
+  // Two copies that go on with different samples differ from each other, and
+  // assigning one in place is seen as a change.
+  Preintegration a = *pim, b = *pim;
+  a.Integrate(Vector3d(0.1, 0.2, 9.8), Vector3d(0.01, 0, 0), 0.005);
+  b.Integrate(Vector3d(-0.4, 0.3, 9.7), Vector3d(0, 0.03, 0), 0.005);
+  EXPECT_NE(a.revision(), b.revision());
+  *pim = a;
+  ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));  // fills the cache at a's revision
+  *pim = b;
+  ImuFactor fresh4(std::make_shared<Preintegration>(b));
+  ASSERT_TRUE(factor.Evaluate(states, whitened.data(), nullptr));
+  ASSERT_TRUE(fresh4.Evaluate(states, expected.data(), nullptr));
+  EXPECT_EQ(whitened, expected);
 }
 
 // ---- BiasRandomWalkFactor ----
