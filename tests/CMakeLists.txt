@@ -81,7 +81,7 @@ kestrel_test(plugin_tests
 # The mat data source, against files written with libmatio.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED matio)
-kestrel_test(mat_source_tests plugins/mat_source_test.cpp LIBS ${MATIO_LIBRARIES} INCLUDES ${MATIO_INCLUDE_DIRS})
+kestrel_test(mat_source_tests plugins/mat_source_test.cpp LIBS ${MATIO_LIBRARIES} ${CMAKE_DL_LIBS} INCLUDES ${MATIO_INCLUDE_DIRS})
 target_link_directories(mat_source_tests PRIVATE ${MATIO_LIBRARY_DIRS})
 
 # The rosbag data source (optional: only when plugins/rosbag_source was built).

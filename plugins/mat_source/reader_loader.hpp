@@ -4,9 +4,13 @@
 // it, curl, GnuTLS, Kerberos and LDAP: about 40 libraries and 20 ms that every
 // `kestrel` command paid at start-up when the plugin linked them itself, though
 // few pipelines read .mat files (docs/performance.md, section 4).
+//
+// The reader is loaded once per process and never unloaded, like the plugins
+// themselves (plugin_registry.cpp): HDF5 registers per-thread destructors in
+// its own code, so unloading it would crash every thread that had read a v7.3
+// file when that thread ends.
 #pragma once
 
-#include <boost/dll/shared_library.hpp>
 #include <memory>
 
 #include "kestrel/data_source.hpp"
@@ -15,16 +19,14 @@ namespace kestrel::mat_source {
 
 class DeferredMatSource final : public DataSource {
  public:
-  /// Loads the reader and opens the file; a reader that cannot be loaded is a
-  /// PluginError naming its path.
+  /// Loads the reader (the first time) and opens the file; a reader that
+  /// cannot be loaded is a PluginError naming its path and the loader's reason.
   explicit DeferredMatSource(const SourceSetup& setup);
-  ~DeferredMatSource() override;
   std::vector<TopicInfo> Topics() const override { return source_->Topics(); }
   std::optional<Measurement> Next() override { return source_->Next(); }
   std::map<std::string, std::map<std::string, long>> Dropped() const override { return source_->Dropped(); }
 
  private:
-  boost::dll::shared_library reader_;  ///< declared first: unloaded after the source it made
   std::unique_ptr<DataSource> source_;
 };
 

@@ -1,9 +1,11 @@
 // The mat data source against files written here with libmatio, and the PyShoe trials.
 #include <gtest/gtest.h>
+#include <dlfcn.h>
 #include <matio.h>
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 
 #include "open_source.hpp"
 #include "test_support.hpp"
@@ -89,6 +91,22 @@ TEST_F(MatSourceTest, TheReaderLibraryIsOpenedWithTheFileAndItsAbsenceIsNamed) {
     const std::string reader = (std::filesystem::canonical(plugins.path()) / "mat.d" / "mat_reader.so").string();
     EXPECT_NE(std::string(e.what()).find(reader + " is missing"), std::string::npos) << e.what();
   }
+}
+
+// The reader stays loaded once a source has been made and destroyed: HDF5
+// (under libmatio) keeps per-thread destructors in its own code, and unloading
+// it crashed every thread that had read a v7.3 file when the thread ended.
+TEST_F(MatSourceTest, TheReaderLibraryStaysLoadedAfterItsSourceIsGone) {
+  const std::string reader = std::string(KESTREL_BUNDLED_PLUGIN_DIR) + "/mat.d/mat_reader.so";
+  ASSERT_EQ(ReadAll("time: ts\ntopics:\n  /imu: {variable: imu, type: imu}\n").size(), 5u);  // made and destroyed
+  void* still = dlopen(reader.c_str(), RTLD_NOW | RTLD_NOLOAD);
+  EXPECT_NE(still, nullptr) << reader << " was unloaded with its source";
+  if (still) dlclose(still);
+  // A second source on another thread works too (the entry point is kept).
+  std::size_t n = 0;
+  std::thread t([&] { n = ReadAll("time: ts\ntopics:\n  /gt: {variable: gt, type: position}\n").size(); });
+  t.join();
+  EXPECT_EQ(n, 5u);
 }
 
 TEST_F(MatSourceTest, RowsColumnsIntegersAndColumnsReadBackExactly) {
