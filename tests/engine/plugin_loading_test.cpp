@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "plugins/plugin_registry.hpp"
 #include "test_support.hpp"
@@ -54,6 +55,20 @@ TEST(PluginRegistry, RefusesAnotherApiVersionWithBothVersionsAndTheFile) {
 TEST(PluginRegistry, RefusesALibraryThatIsNotAPlugin) {
   std::string e = ErrorOf({kRoot + "/not_a_plugin"});
   EXPECT_NE(e.find("test_not_a_plugin.so: not a Kestrel plugin"), std::string::npos) << e;
+}
+
+// A file the loader refuses: the error says why (the loader's words), not
+// Boost's "Bad file descriptor" for every dlopen failure.
+TEST(PluginRegistry, AFileTheLoaderRefusesIsNamedWithTheLoadersReason) {
+  test::TempDir dir;
+  {
+    std::ofstream f(dir.File("bogus.so"));
+    for (int i = 0; i < 64; ++i) f << "this is not a shared library\n";
+  }
+  std::string e = ErrorOf({dir.path()});
+  EXPECT_NE(e.find("bogus.so: cannot be loaded as a shared library: "), std::string::npos) << e;
+  EXPECT_NE(e.find("ELF"), std::string::npos) << e;  // glibc: "invalid ELF header"
+  EXPECT_EQ(e.find("Bad file descriptor"), std::string::npos) << e;
 }
 
 TEST(PluginRegistry, RefusesTwoPluginsOfOneNameNamingBothFiles) {

@@ -1,5 +1,7 @@
 #include "plugins/plugin_registry.hpp"
 
+#include <dlfcn.h>
+
 #include <mutex>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <algorithm>
@@ -48,7 +50,13 @@ const LoadedPlugin& PluginRegistry::Load(const std::string& file) {
   auto lib = std::make_unique<boost::dll::shared_library>();
   boost::dll::fs::error_code ec;
   lib->load(file, boost::dll::load_mode::default_mode, ec);
-  if (ec) throw PluginError(file + ": cannot be loaded as a shared library: " + ec.message());
+  if (ec) {
+    // The loader's own reason (a missing dependency, a wrong architecture, not
+    // an ELF file): Boost 1.74 reports every dlopen failure as "Bad file
+    // descriptor", while dlerror() still holds what the loader said.
+    const char* why = dlerror();
+    throw PluginError(file + ": cannot be loaded as a shared library: " + (why ? std::string(why) : ec.message()));
+  }
   if (!lib->has("kestrel_plugin_api_version") || !lib->has("kestrel_plugin_descriptor"))
     throw PluginError(file +
                       ": not a Kestrel plugin (it exports no kestrel_plugin_api_version / "
