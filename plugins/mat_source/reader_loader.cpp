@@ -26,7 +26,7 @@ OpenFn ReaderEntryPoint() {
   if (!boost::dll::fs::exists(path, ec))
     throw PluginError("plugin 'mat': its .mat reader " + path.string() +
                       " is missing (the plugin and its mat.d/ folder are installed together)");
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL);
   if (!handle) {
     const char* why = dlerror();
     throw PluginError("plugin 'mat': its .mat reader " + path.string() + " cannot be loaded (" +

@@ -5,6 +5,7 @@
 #include <ceres/sized_cost_function.h>
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "estimation/window_solver.hpp"
 
@@ -68,6 +69,39 @@ TEST(WindowSolver, AStepBelowTheFunctionToleranceEndsTheSolveEvenWhenNotTaken) {
   EXPECT_EQ(r.iterations, 1);
   EXPECT_LE((x - start).norm(), 2e-6);  // taken or not, nothing but a tolerance-sized move
   EXPECT_EQ(r.final_cost, r.initial_cost);
+}
+
+/// r = sin(x), componentwise: from x0 with tan x0 = 2 x0 the Gauss-Newton step
+/// lands on -x0, at the same cost.
+class SineCost final : public ceres::SizedCostFunction<3, 3> {
+ public:
+  bool Evaluate(double const* const* p, double* r, double** J) const override {
+    for (int i = 0; i < 3; ++i) r[i] = std::sin(p[0][i]);
+    if (J && J[0]) {
+      Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> j(J[0]);
+      j.setZero();
+      for (int i = 0; i < 3; ++i) j(i, i) = std::cos(p[0][i]);
+    }
+    return true;
+  }
+};
+
+// A refused step whose trial cost equals the cost, but whose model promised a
+// large decrease, is an overshoot: the radius shrinks and the solve goes on to
+// the minimum (Ceres would stop there, at the start, reporting convergence).
+TEST(WindowSolver, AnOvershootToTheSameCostShrinksTheRadiusInsteadOfEndingTheSolve) {
+  double x0 = 1.1655;  // tan x = 2 x, by Newton's method
+  for (int k = 0; k < 50; ++k) x0 -= (std::tan(x0) - 2 * x0) / (1 / (std::cos(x0) * std::cos(x0)) - 2);
+  SineCost cost;
+  Eigen::Vector3d x(x0, x0, x0);
+  std::vector<LinearTerm> terms(1);
+  terms[0].cost = &cost;
+  terms[0].blocks = {x.data()};
+  WindowSolver solver;
+  const SolveReport r = solver.Solve(terms, Vector3Block, Options());
+  EXPECT_GT(r.iterations, 1);
+  EXPECT_LT(r.final_cost, 1e-6 * r.initial_cost) << r.message;
+  EXPECT_LT(x.cwiseAbs().maxCoeff(), 1e-3);  // at the minimum sin x = 0 near the start
 }
 
 // The same cost with a visible offset: the solver takes the Gauss-Newton step

@@ -285,8 +285,13 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
     // sign) or moves less than the parameter tolerance ends the solve. Checking
     // taken steps only had a converged update shrink its radius step after step
     // (7.4 iterations per update on pyshoe_vicon_zupt, 2 of 3 at the budget).
+    // Unlike Ceres, a refused step ends the solve only when the model, too,
+    // promised no more than the tolerance: a long step that overshoots to a
+    // point of about the same cost is a reason to shrink the radius, not a
+    // minimum (WindowSolver test "AnOvershootToTheSameCost...").
     const char* converged = nullptr;
-    if (ok && std::abs(cost - trial) <= o.function_tolerance * std::max(cost, 1e-300))
+    const double cost_tolerance = o.function_tolerance * std::max(cost, 1e-300);
+    if (ok && std::abs(cost - trial) <= cost_tolerance && (accept || model <= cost_tolerance))
       converged = "function tolerance reached";
     else if (ok && delta.norm() <= o.parameter_tolerance * (xnorm + o.parameter_tolerance))
       converged = "parameter tolerance reached";
