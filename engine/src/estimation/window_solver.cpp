@@ -253,16 +253,26 @@ SolveReport WindowSolver::Solve(const std::vector<LinearTerm>& terms, const std:
     A_.CopyValues(H_);
     for (int i = 0; i < n; ++i) A_.AddToDiagonal(i, std::clamp(diag[i], 1e-6, 1e32) / radius);
     ++rep.iterations;
-    if (!A_.FactorizeLdlt()) {
+    // A step that cannot be computed: more damping, and the time limit still holds.
+    auto refuse = [&] {
       radius /= nu;
       nu *= 2;
+      return o.max_time_s > 0 && elapsed() > o.max_time_s;
+    };
+    if (!A_.FactorizeLdlt()) {
+      if (refuse()) {
+        rep.message = "maximum solver time reached";
+        break;
+      }
       continue;
     }
     delta = -g;
     A_.SolveLdlt(&delta);
     if (!delta.allFinite()) {
-      radius /= nu;
-      nu *= 2;
+      if (refuse()) {
+        rep.message = "maximum solver time reached";
+        break;
+      }
       continue;
     }
     // Model decrease of 0.5 |J d + r|^2: -(g^T d + 0.5 d^T H d).
