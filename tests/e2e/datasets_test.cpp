@@ -247,5 +247,48 @@ TEST(PyshoeViconZupt, KestrelsShoeReproducesPyShoesAndLocatesTheFoot) {
   EXPECT_LT(s["bodies"]["foot"]["metrics"]["position_m"]["3d"]["rms"].get<double>(), 0.16);
 }
 
+// docs/performance.md section 11: fixed-lag updates on the real recordings end
+// when they have converged. Before the window solver judged its tolerances on
+// refused steps too, pyshoe took 7.4 iterations per update with 2,033 of 3,245
+// updates at their budget of 10, and ansfl 7.3 with 272 of 479 (an
+// `update_budget` warning on a good estimate). Measured now: 1.12 and 1.39
+// iterations per update, 0 and 2 updates at the budget; smoothed 3D RMS 0.1247
+// and 0.3818 m, as before. Bounds: 2 iterations per update, 1 % of the updates
+// at the budget, the RMS plus about 15 %.
+struct RecordingCase {
+  const char* config;
+  const char* data;  ///< under DataDir()
+  const char* data_key;
+  const char* body;
+  double max_rms;
+};
+class FixedLagOnRecordings : public ::testing::TestWithParam<RecordingCase> {};
+
+TEST_P(FixedLagOnRecordings, UpdatesEndWhenConvergedNotAtTheirBudget) {
+  const RecordingCase& c = GetParam();
+  const std::string data = DataDir() + "/" + c.data;
+  if (!std::filesystem::exists(data)) GTEST_SKIP() << "no data: " << data << " (set KESTREL_DATA_DIR)";
+  test::TempDir dir;
+  const auto r = test::RunCommand(Kestrel() + " run " + KESTREL_SOURCE_DIR + "/configs/datasets/" + c.config +
+                                  " -q --set " + c.data_key + "=" + data + " --set estimator.type=fixed_lag -o " +
+                                  dir.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = nlohmann::json::parse(test::ReadText(dir.File("out/summary.json")));
+  const double updates = s["estimator"]["updates"].get<double>();
+  ASSERT_GT(updates, 100);
+  EXPECT_LE(s["estimator"]["update_iterations"].get<double>() / updates, 2.0) << s["estimator"].dump();
+  EXPECT_LE(s["health"]["budget_hits"].get<double>(), 0.01 * updates) << s["health"].dump();
+  for (const auto& f : s["health"]["findings"]) EXPECT_NE(f["check"], "update_budget") << f.dump();
+  EXPECT_LT(s["bodies"][c.body]["metrics"]["position_m"]["3d"]["rms"].get<double>(), c.max_rms);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Recordings, FixedLagOnRecordings,
+    ::testing::Values(RecordingCase{"pyshoe_vicon_zupt.yaml", "pyshoe-vicon-zupt/data/vicon/processed/2017-11-22-11-22-03.mat",
+                                    "data.file", "foot", 0.145},
+                      RecordingCase{"ansfl_quadrotor.yaml", "ansfl-quadrotor-mimu-rtk/StraightLine/path_1", "data.dir",
+                                    "drone", 0.44}),
+    [](const ::testing::TestParamInfo<RecordingCase>& i) { return i.index == 0 ? std::string("pyshoe") : std::string("ansfl"); });
+
 }  // namespace
 }  // namespace kestrel
