@@ -262,6 +262,8 @@ struct RecordingCase {
   const char* body;
   double max_rms;
 };
+// Named by its config in test names (not as the struct's bytes).
+void PrintTo(const RecordingCase& c, std::ostream* os) { *os << c.config; }
 class FixedLagOnRecordings : public ::testing::TestWithParam<RecordingCase> {};
 
 TEST_P(FixedLagOnRecordings, UpdatesEndWhenConvergedNotAtTheirBudget) {
